@@ -1,0 +1,246 @@
+"""The command line (FORMAT.md section 3).
+
+Exit status: 0 done; 2 bad input or usage, one line on standard error naming the file
+and the place in it; 1 an internal error (a bug: one line, and the traceback only when
+FLOORED_DEBUG is set). Every output file is written atomically, so a failed command
+leaves none behind.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import traceback
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+from floored import __version__
+from floored.errors import InputError
+
+EXIT_OK, EXIT_INTERNAL, EXIT_INPUT = 0, 1, 2
+
+
+class _Parser(argparse.ArgumentParser):
+    """An argparse parser whose usage errors are one line and exit 2."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        raise _UsageError(f"{self.prog}: {message} (see '{self.prog} --help')")
+
+
+class _UsageError(Exception):
+    pass
+
+
+def _examples(*lines: str) -> str:
+    return "example:\n" + "\n".join(f"  {line}" for line in lines)
+
+
+# ---------------------------------------------------------------- commands
+
+
+def cmd_simulate(args: argparse.Namespace) -> int:
+    """Write a simulated crowdsourced input, with its truth."""
+    from floored.io.native import load_document, parse_document, save_document
+    from floored.sim.buildings import BUILDINGS
+    from floored.sim.simulate import simulate
+
+    if args.building in BUILDINGS:
+        truth_doc = BUILDINGS[args.building]()
+    else:
+        if not Path(args.building).exists():
+            names = ", ".join(sorted(BUILDINGS))
+            raise InputError(
+                f"no such building or file (built-in buildings: {names})", file=args.building
+            )
+        source = load_document(args.building)
+        if source.truth is None:
+            raise InputError(
+                "a building FILE needs a 'truth' section", file=args.building, where="truth"
+            )
+        from floored.io.native import document_to_dict
+
+        truth_doc = document_to_dict(source)
+    if args.particles < 1:
+        raise InputError("--particles must be at least 1")
+    doc = parse_document(simulate(truth_doc, seed=args.seed, n_particles=args.particles))
+    save_document(doc, args.output)
+    print(
+        f"wrote {args.output}: {len(doc.landmarks)} landmarks x {args.particles} samples, "
+        f"{len(doc.traces)} traces (seed {args.seed})"
+    )
+    return EXIT_OK
+
+
+def cmd_evaluate(args: argparse.Namespace) -> int:
+    """Compare the current map with the truth."""
+    from floored.evaluate import evaluate_map, require_truth
+    from floored.io.native import load_document
+    from floored.mapping import build_uncorrected_map, current_map
+    from floored.report import format_evaluation
+
+    doc = load_document(args.doc)
+    truth_doc = load_document(args.truth) if args.truth else None
+    truth = require_truth(doc, truth_doc, args.doc)
+    floor_map = current_map(doc)
+    result = evaluate_map(floor_map, truth)
+    if args.plot:
+        from floored.plots import plot_error_cdfs
+
+        curves = {floor_map.source: result}
+        if floor_map.source != "uncorrected":
+            curves = {"uncorrected": evaluate_map(build_uncorrected_map(doc), truth), **curves}
+        plot_error_cdfs(curves, args.plot, title=doc.name or Path(args.doc).name)
+    if args.json:
+        print(json.dumps(result.to_dict(), indent=2))
+    else:
+        print(format_evaluation(result, title=f"{doc.name or args.doc} ({floor_map.source} map)"))
+    return EXIT_OK
+
+
+def cmd_export(args: argparse.Namespace) -> int:
+    """Export the current map."""
+    from floored.io.native import load_document
+
+    if args.resolution <= 0:
+        raise InputError("--resolution must be > 0 (metres per pixel)")
+    doc = load_document(args.doc)
+    if args.to == "geojson":
+        from floored.io.geojson import export_geojson
+
+        export_geojson(doc, args.output)
+        written = [Path(args.output)]
+    else:
+        from floored.export import export_document
+
+        written = export_document(
+            doc,
+            args.to,
+            args.output,
+            style=args.style,
+            resolution=args.resolution,
+            margin=args.margin,
+        )
+    print("wrote " + ", ".join(str(p) for p in written))
+    return EXIT_OK
+
+
+COMMANDS: dict[str, Callable[[argparse.Namespace], int]] = {
+    "simulate": cmd_simulate,
+    "evaluate": cmd_evaluate,
+    "export": cmd_export,
+}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The parser for every command."""
+    parser = _Parser(
+        prog="floored",
+        description="Turn rough crowdsourced indoor maps into accurate floor plans.",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog=_examples(
+            "floored simulate --building lab --seed 1 -o lab.floored.json",
+            "floored evaluate lab.floored.json",
+        ),
+    )
+    parser.add_argument("--version", action="version", version=f"floored {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+
+    p = sub.add_parser(
+        "simulate",
+        help="write a simulated crowdsourced input with its truth",
+        description="Simulate people walking a floor with phones: dead-reckoned traces and "
+        "landmark sightings fused by a particle filter, written with the floor's truth.",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog=_examples(
+            "floored simulate --building office --seed 3 -o office.floored.json",
+            "floored simulate --building my-floor.truth.json --seed 1 -o sim.json",
+        ),
+    )
+    p.add_argument(
+        "--building",
+        required=True,
+        metavar="NAME|FILE",
+        help="a built-in floor (office, lab) or a document with a truth section",
+    )
+    p.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
+    p.add_argument("--particles", type=int, default=500, help="particles (default 500)")
+    p.add_argument("-o", "--output", required=True, metavar="DOC", help="output document")
+
+    p = sub.add_parser(
+        "evaluate",
+        help="compare the map with the truth",
+        description="The paper's metrics: landmark errors, hallway and whole-map "
+        "precision/recall/F-score of area, room IoU and shape labels. A raw input is "
+        "evaluated on its uncorrected map.",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog=_examples(
+            "floored evaluate lab.floored.json --plot lab-cdf.png",
+            "floored evaluate out.floored.json --truth lab.truth.json --json",
+        ),
+    )
+    p.add_argument("doc", metavar="DOC")
+    p.add_argument("--truth", metavar="TRUTH", help="a document whose truth to use")
+    p.add_argument("--json", action="store_true", help="print the metrics as JSON")
+    p.add_argument("--plot", metavar="PNG", help="write CDFs of the landmark errors")
+
+    p = sub.add_parser(
+        "export",
+        help="export the current map",
+        description="Export the document's current map (for a raw input, its uncorrected "
+        "map) as GeoJSON, DXF, PNG or SVG.",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog=_examples(
+            "floored export lab.floored.json --to geojson -o lab.geojson",
+            "floored export lab.floored.json --to png --style occupancy "
+            "--resolution 0.05 -o lab.png",
+        ),
+    )
+    p.add_argument("doc", metavar="DOC")
+    p.add_argument("--to", required=True, choices=("dxf", "png", "geojson", "svg"))
+    p.add_argument("-o", "--output", required=True, metavar="FILE")
+    p.add_argument(
+        "--style",
+        choices=("plan", "occupancy"),
+        default="plan",
+        help="png: a presentation plan or a robot occupancy map (default plan)",
+    )
+    p.add_argument(
+        "--resolution", type=float, default=0.05, help="png: metres per pixel (default 0.05)"
+    )
+    p.add_argument("--margin", type=float, default=2.0, help="png/svg: metres (default 2)")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run one command; returns the exit status."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+        if args.command is None:
+            parser.print_help()
+            return EXIT_OK
+        return COMMANDS[args.command](args)
+    except _UsageError as exc:
+        print(exc, file=sys.stderr)
+        return EXIT_INPUT
+    except InputError as exc:
+        print(f"floored: {exc}", file=sys.stderr)
+        return EXIT_INPUT
+    except KeyboardInterrupt:
+        print("floored: interrupted", file=sys.stderr)
+        return 130
+    except Exception as exc:  # a bug: say so in one line, never a traceback by default
+        if os.environ.get("FLOORED_DEBUG"):
+            traceback.print_exc()
+        print(
+            f"floored: internal error: {type(exc).__name__}: {exc} "
+            "(set FLOORED_DEBUG=1 for the traceback)",
+            file=sys.stderr,
+        )
+        return EXIT_INTERNAL
+
+
+if __name__ == "__main__":
+    sys.exit(main())

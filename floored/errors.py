@@ -1,0 +1,28 @@
+"""The one error type that bad input raises, so callers can report it in one line."""
+
+from __future__ import annotations
+
+
+class InputError(Exception):
+    """Bad input: what is wrong, in which file, and where in it.
+
+    The command line prints ``str(error)`` on one line and exits with status 2;
+    nothing else in floored raises for bad user data.
+    """
+
+    def __init__(self, message: str, file: str | None = None, where: str | None = None):
+        super().__init__(message)
+        self.message = message
+        self.file = file
+        self.where = where
+
+    def in_file(self, file: str) -> InputError:
+        """Return this error with ``file`` attached (keeps an already set file)."""
+        if self.file is None:
+            self.file = str(file)
+        return self
+
+    def __str__(self) -> str:
+        parts = [p for p in (self.file, self.where) if p]
+        parts.append(self.message)
+        return ": ".join(parts)

@@ -1,0 +1,84 @@
+"""Shapely conversions shared by the map builders, the evaluation and the exporters."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+import numpy as np
+import shapely
+from shapely.geometry import MultiPolygon, Polygon
+from shapely.geometry.base import BaseGeometry
+
+from floored.model import FloorMap, Hallway, Room, Truth
+
+
+def ring_polygon(ring: np.ndarray, holes: Iterable[np.ndarray] = ()) -> BaseGeometry:
+    """A valid shapely polygon for a ring (self-intersections resolved by make_valid)."""
+    poly = Polygon(np.asarray(ring), [np.asarray(h) for h in holes])
+    if poly.is_valid:
+        return poly
+    parts = _polygons(shapely.make_valid(poly))
+    return shapely.union_all(parts) if parts else Polygon()
+
+
+def _polygons(geom: BaseGeometry) -> list[Polygon]:
+    """The polygonal parts of any geometry (lines and points dropped)."""
+    if isinstance(geom, Polygon):
+        return [geom]
+    if isinstance(geom, MultiPolygon):
+        return list(geom.geoms)
+    if hasattr(geom, "geoms"):
+        return [p for g in geom.geoms for p in _polygons(g)]
+    return []
+
+
+def polygon_parts(geom: BaseGeometry) -> list[Polygon]:
+    """The polygons of a geometry, largest first."""
+    return sorted(_polygons(geom), key=lambda p: -p.area)
+
+
+def hallway_polygon(h: Hallway) -> BaseGeometry:
+    """A hallway's area."""
+    return ring_polygon(h.polygon, h.holes)
+
+
+def room_polygon(r: Room) -> BaseGeometry:
+    """A room's area (a circle's polygon stands for the circle)."""
+    return ring_polygon(r.polygon)
+
+
+def union(geoms: Iterable[BaseGeometry]) -> BaseGeometry:
+    """The union of geometries (an empty polygon for none)."""
+    items = [g for g in geoms if not g.is_empty]
+    return shapely.union_all(items) if items else Polygon()
+
+
+def map_hallway_area(m: FloorMap) -> BaseGeometry:
+    """Union of a plan's hallways."""
+    return union(hallway_polygon(h) for h in m.hallways)
+
+
+def map_area(m: FloorMap) -> BaseGeometry:
+    """Union of a plan's hallways and rooms: the whole mapped floor."""
+    return union([map_hallway_area(m), *(room_polygon(r) for r in m.rooms)])
+
+
+def truth_hallway_area(t: Truth) -> BaseGeometry:
+    """Union of the true hallways."""
+    return union(ring_polygon(h.polygon) for h in t.hallways)
+
+
+def truth_area(t: Truth) -> BaseGeometry:
+    """Union of the true hallways and rooms."""
+    return union([truth_hallway_area(t), *(ring_polygon(r.polygon) for r in t.rooms)])
+
+
+def exterior_ring(poly: Polygon) -> np.ndarray:
+    """A polygon's exterior as an (N, 2) array without the closing vertex."""
+    return np.asarray(poly.exterior.coords)[:-1]
+
+
+def circle_ring(cx: float, cy: float, r: float, n: int = 72) -> np.ndarray:
+    """A circle as an n-gon ring (FORMAT.md: a circular room has >= 64 vertices)."""
+    a = np.linspace(0.0, 2 * np.pi, n, endpoint=False)
+    return np.column_stack([cx + r * np.cos(a), cy + r * np.sin(a)])

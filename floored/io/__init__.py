@@ -1,0 +1,1 @@
+"""Reading and writing floored documents and the layers other programs read."""

@@ -1,0 +1,120 @@
+"""GeoJSON export of the current map (FORMAT.md section 2, RFC 7946).
+
+Without ``georef`` the coordinates stay local metres and the collection says so with the
+foreign member ``"floored:frame": "local-m"``. With ``georef`` they become WGS 84
+longitude/latitude through a local tangent plane at the origin: east and north metres
+from the rotated local frame, then degrees with the WGS 84 lengths of a degree at the
+origin's latitude. Over a building (< 1 km) that is exact to well under a centimetre.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from typing import Any
+
+import numpy as np
+import shapely
+from shapely.geometry import Polygon
+
+from floored.geometry import circle_ring
+from floored.io.atomic import write_bytes_atomic
+from floored.mapping import current_map
+from floored.model import Document
+
+CIRCLE_VERTICES = 72
+
+
+class _Frame:
+    """Local metres to output coordinates."""
+
+    def __init__(self, georef: dict[str, float] | None):
+        self.georef = georef
+        if georef is not None:
+            lat = math.radians(georef["origin_lat"])
+            self.m_per_deg_lat = (
+                111132.954 - 559.822 * math.cos(2 * lat) + 1.175 * math.cos(4 * lat)
+            )
+            self.m_per_deg_lon = 111412.84 * math.cos(lat) - 93.5 * math.cos(3 * lat)
+            rot = math.radians(georef.get("rotation_deg", 0.0))
+            self.cos, self.sin = math.cos(rot), math.sin(rot)
+
+    def coords(self, xy: np.ndarray) -> list[list[float]]:
+        xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+        if self.georef is None:
+            return np.round(xy, 4).tolist()
+        # local +y is turned clockwise from north by rotation_deg.
+        east = xy[:, 0] * self.cos + xy[:, 1] * self.sin
+        north = -xy[:, 0] * self.sin + xy[:, 1] * self.cos
+        lon = self.georef["origin_lon"] + east / self.m_per_deg_lon
+        lat = self.georef["origin_lat"] + north / self.m_per_deg_lat
+        return np.round(np.column_stack([lon, lat]), 9).tolist()
+
+    def polygon(self, ring: np.ndarray, holes: list[np.ndarray] | None = None) -> dict[str, Any]:
+        # RFC 7946: exterior rings counter-clockwise, holes clockwise, rings closed.
+        # Rotation and the lon/lat scaling preserve orientation, so orient in metres.
+        poly = shapely.geometry.polygon.orient(Polygon(ring, holes or []), sign=1.0)
+        rings = [poly.exterior, *poly.interiors]
+        return {
+            "type": "Polygon",
+            "coordinates": [self.coords(np.asarray(r.coords)) for r in rings],
+        }
+
+
+def _feature(geometry: dict[str, Any], layer: str, fid: str, **props: Any) -> dict[str, Any]:
+    return {
+        "type": "Feature",
+        "geometry": geometry,
+        "properties": {"layer": layer, "id": fid, **props},
+    }
+
+
+def map_feature_collection(doc: Document) -> dict[str, Any]:
+    """The FeatureCollection of the document's current map."""
+    m = current_map(doc)
+    frame = _Frame(doc.georef)
+    kinds = {lm.id: lm.kind for lm in doc.landmarks}
+    features = []
+    for h in m.hallways:
+        features.append(_feature(frame.polygon(h.polygon, h.holes), "hallway", h.id))
+    for r in m.rooms:
+        ring = (
+            circle_ring(r.circle.cx, r.circle.cy, r.circle.r, CIRCLE_VERTICES)
+            if r.circle is not None
+            else r.polygon
+        )
+        features.append(_feature(frame.polygon(ring), "room", r.id, shape=r.shape, door=r.door))
+    for w in m.walls:
+        geom = {"type": "LineString", "coordinates": frame.coords(np.array([w.a, w.b]))}
+        features.append(_feature(geom, "wall", w.id, landmarks=list(w.landmarks)))
+    for e in m.landmarks:
+        geom = {"type": "Point", "coordinates": frame.coords(np.array([e.x, e.y]))[0]}
+        features.append(
+            _feature(
+                geom,
+                "landmark",
+                e.id,
+                kind=kinds.get(e.id, "other"),
+                phi=float(np.mod(e.phi, np.pi)),
+            )
+        )
+    for c in m.corners:
+        geom = {"type": "Point", "coordinates": frame.coords(np.array([c.x, c.y]))[0]}
+        features.append(_feature(geom, "corner", c.id, angle_deg=c.angle_deg, status=c.status))
+    for t in doc.traces:
+        geom = {"type": "LineString", "coordinates": frame.coords(t.points)}
+        features.append(_feature(geom, "trace", t.id, kind=t.kind))
+    collection: dict[str, Any] = {"type": "FeatureCollection"}
+    if doc.name:
+        collection["name"] = doc.name
+    if doc.georef is None:
+        collection["floored:frame"] = "local-m"
+    collection["features"] = features
+    return collection
+
+
+def export_geojson(doc: Document, path: str | os.PathLike[str]) -> None:
+    """Write the current map as GeoJSON, atomically."""
+    text = json.dumps(map_feature_collection(doc), ensure_ascii=False, allow_nan=False)
+    write_bytes_atomic(path, text.encode("utf-8") + b"\n")

@@ -1,0 +1,509 @@
+"""The native document format, ``*.floored.json`` (FORMAT.md section 1).
+
+``parse_document`` validates as it reads and names the JSON path of the first problem;
+``document_to_dict`` writes back every key that was read, the unknown ones included.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from floored.errors import InputError
+from floored.io import jsonread as jr
+from floored.io.atomic import write_atomic
+from floored.model import (
+    CORNER_STATUSES,
+    FORMAT_NAME,
+    FORMAT_VERSION,
+    LANDMARK_KINDS,
+    ROOM_SHAPES,
+    SAMPLE_FIELDS,
+    TRACE_KINDS,
+    Circle,
+    Corner,
+    Document,
+    FloorMap,
+    Hallway,
+    Landmark,
+    LandmarkEstimate,
+    Room,
+    Samples,
+    Trace,
+    Truth,
+    TruthArea,
+    TruthLandmark,
+    Wall,
+)
+
+TOP_KEYS = ("format", "version", "units", "name", "georef", "landmarks", "traces", "map", "truth")
+
+
+# ---------------------------------------------------------------- reading
+
+
+def load_document(path: str | os.PathLike[str]) -> Document:
+    """Read and validate a document file; every problem is an InputError naming the file."""
+    try:
+        raw = Path(path).read_bytes()
+    except OSError as exc:
+        raise InputError(f"cannot read: {exc.strerror or exc}", file=str(path)) from None
+    try:
+        return loads_document(raw)
+    except InputError as exc:
+        raise exc.in_file(str(path)) from None
+
+
+def loads_document(raw: bytes | str) -> Document:
+    """Parse a document from JSON text."""
+    if isinstance(raw, bytes):
+        try:
+            text = raw.decode("utf-8")
+        except UnicodeDecodeError as exc:
+            raise InputError(f"not UTF-8 text (byte {exc.start})") from None
+    else:
+        text = raw
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        where = f"line {exc.lineno} column {exc.colno}"
+        raise InputError(f"malformed JSON: {exc.msg}", where=where) from None
+    except RecursionError:
+        raise InputError("malformed JSON: nested too deeply") from None
+    return parse_document(data)
+
+
+def parse_document(data: Any) -> Document:
+    """Build a Document from parsed JSON, validating it against FORMAT.md."""
+    top = jr.obj(data, "")
+    if jr.required(top, "format", "") != FORMAT_NAME:
+        raise InputError(f"expected the string {FORMAT_NAME!r}", where="format")
+    version = jr.integer(jr.required(top, "version", ""), "version")
+    if version > FORMAT_VERSION:
+        raise InputError(
+            f"version {version} is newer than this floored reads ({FORMAT_VERSION}); "
+            "upgrade floored to open it",
+            where="version",
+        )
+    if version < 1:
+        raise InputError(f"unknown version {version}", where="version")
+    if jr.required(top, "units", "") != "m":
+        raise InputError("expected the string 'm' (metres)", where="units")
+
+    name = top.get("name")
+    if name is not None and not isinstance(name, str):
+        raise InputError("expected a string", where="name")
+    georef = _georef(top["georef"]) if top.get("georef") is not None else None
+
+    landmark_items = jr.array(jr.required(top, "landmarks", ""), "landmarks")
+    landmarks = [_landmark(v, jr.child("landmarks", i)) for i, v in enumerate(landmark_items)]
+    jr.unique_ids(landmarks, "landmarks")
+    trace_items = jr.array(jr.required(top, "traces", ""), "traces")
+    traces = [_trace(v, jr.child("traces", i)) for i, v in enumerate(trace_items)]
+    jr.unique_ids(traces, "traces")
+
+    floor_map = _map(top["map"], "map") if top.get("map") is not None else None
+    truth = _truth(top["truth"], "truth") if top.get("truth") is not None else None
+    doc = Document(
+        landmarks=landmarks,
+        traces=traces,
+        name=name,
+        georef=georef,
+        map=floor_map,
+        truth=truth,
+        extra=jr.extra(top, TOP_KEYS),
+    )
+    _check_references(doc)
+    return doc
+
+
+def _georef(value: Any) -> dict[str, float]:
+    g = jr.obj(value, "georef")
+    out = {
+        k: jr.number(jr.required(g, k, "georef"), f"georef.{k}")
+        for k in ("origin_lon", "origin_lat")
+    }
+    out["rotation_deg"] = jr.number(g.get("rotation_deg", 0.0), "georef.rotation_deg")
+    if not -180 <= out["origin_lon"] <= 180:
+        raise InputError("longitude must be within [-180, 180]", where="georef.origin_lon")
+    if not -90 <= out["origin_lat"] <= 90:
+        raise InputError("latitude must be within [-90, 90]", where="georef.origin_lat")
+    out.update(jr.extra(g, ("origin_lon", "origin_lat", "rotation_deg")))
+    return out
+
+
+def _landmark(value: Any, path: str) -> Landmark:
+    d = jr.obj(value, path)
+    lm_id = jr.string(jr.required(d, "id", path), jr.child(path, "id"))
+    kind = jr.choice(jr.required(d, "kind", path), LANDMARK_KINDS, jr.child(path, "kind"))
+    room = jr.optional_string(d, "room", path)
+    spath = jr.child(path, "samples")
+    s = jr.obj(jr.required(d, "samples", path), spath)
+    arrays = {}
+    for key in SAMPLE_FIELDS:
+        arrays[key] = jr.numbers(
+            jr.required(s, key, spath),
+            jr.child(spath, key),
+            nonnegative=key in ("wl", "wr", "weight"),
+        )
+    n = len(arrays["x"])
+    if n == 0:
+        raise InputError("needs at least one sample", where=jr.child(spath, "x"))
+    for key in SAMPLE_FIELDS[1:]:
+        if len(arrays[key]) != n:
+            raise InputError(
+                f"has {len(arrays[key])} samples but x has {n}", where=jr.child(spath, key)
+            )
+    if not arrays["weight"].sum() > 0:
+        raise InputError("weights must have a positive sum", where=jr.child(spath, "weight"))
+    samples = Samples.create(**arrays)
+    extra = jr.extra(d, ("id", "kind", "room", "samples"))
+    sample_extra = jr.extra(s, SAMPLE_FIELDS)
+    if sample_extra:
+        extra["samples"] = sample_extra
+    return Landmark(id=lm_id, kind=kind, samples=samples, room=room, extra=extra)
+
+
+def _trace(value: Any, path: str) -> Trace:
+    d = jr.obj(value, path)
+    trace_id = jr.string(jr.required(d, "id", path), jr.child(path, "id"))
+    kind = jr.choice(jr.required(d, "kind", path), TRACE_KINDS, jr.child(path, "kind"))
+    minimum = 3 if kind == "room" else 2
+    pts = jr.points(jr.required(d, "points", path), jr.child(path, "points"), minimum=minimum)
+    room = jr.optional_string(d, "room", path)
+    door = jr.optional_string(d, "door", path)
+    if kind == "room":
+        if room is None:
+            raise InputError("a room trace needs 'room'", where=path)
+        if door is None:
+            raise InputError("a room trace needs 'door'", where=path)
+    t = None
+    if d.get("t") is not None:
+        t = jr.numbers(d["t"], jr.child(path, "t"))
+        if len(t) != len(pts):
+            raise InputError(
+                f"has {len(t)} timestamps for {len(pts)} points", where=jr.child(path, "t")
+            )
+    extra = jr.extra(d, ("id", "kind", "points", "room", "door", "t"))
+    return Trace(id=trace_id, kind=kind, points=pts, room=room, door=door, t=t, extra=extra)
+
+
+def _map(value: Any, path: str) -> FloorMap:
+    d = jr.obj(value, path)
+
+    def items(key: str) -> list[tuple[dict[str, Any], str]]:
+        p = jr.child(path, key)
+        return [
+            (jr.obj(v, jr.child(p, i)), jr.child(p, i))
+            for i, v in enumerate(jr.array(d.get(key, []), p))
+        ]
+
+    def ident(item: dict[str, Any], p: str) -> str:
+        return jr.string(jr.required(item, "id", p), jr.child(p, "id"))
+
+    walls = [
+        Wall(
+            id=ident(w, p),
+            a=jr.point(jr.required(w, "a", p), jr.child(p, "a")),
+            b=jr.point(jr.required(w, "b", p), jr.child(p, "b")),
+            landmarks=jr.string_list(w.get("landmarks", []), jr.child(p, "landmarks")),
+            extra=jr.extra(w, ("id", "a", "b", "landmarks")),
+        )
+        for w, p in items("walls")
+    ]
+    hallways = [
+        Hallway(
+            id=ident(h, p),
+            polygon=jr.ring(jr.required(h, "polygon", p), jr.child(p, "polygon")),
+            walls=jr.string_list(h.get("walls", []), jr.child(p, "walls")),
+            holes=[
+                jr.ring(v, jr.child(jr.child(p, "holes"), i))
+                for i, v in enumerate(jr.array(h.get("holes", []), jr.child(p, "holes")))
+            ],
+            extra=jr.extra(h, ("id", "polygon", "walls", "holes")),
+        )
+        for h, p in items("hallways")
+    ]
+    rooms = [_map_room(r, p) for r, p in items("rooms")]
+    estimates = [
+        LandmarkEstimate(
+            id=ident(e, p),
+            x=jr.number(jr.required(e, "x", p), jr.child(p, "x")),
+            y=jr.number(jr.required(e, "y", p), jr.child(p, "y")),
+            phi=float(np.mod(jr.number(jr.required(e, "phi", p), jr.child(p, "phi")), np.pi)),
+            extra=jr.extra(e, ("id", "x", "y", "phi")),
+        )
+        for e, p in items("landmarks")
+    ]
+    corners = [
+        Corner(
+            id=ident(c, p),
+            x=jr.number(jr.required(c, "x", p), jr.child(p, "x")),
+            y=jr.number(jr.required(c, "y", p), jr.child(p, "y")),
+            angle_deg=jr.number(jr.required(c, "angle_deg", p), jr.child(p, "angle_deg")),
+            status=jr.choice(c.get("status", "proposed"), CORNER_STATUSES, jr.child(p, "status")),
+            hallways=jr.string_list(c.get("hallways", []), jr.child(p, "hallways")),
+            extra=jr.extra(c, ("id", "x", "y", "angle_deg", "status", "hallways")),
+        )
+        for c, p in items("corners")
+    ]
+    for key, group in (
+        ("walls", walls),
+        ("hallways", hallways),
+        ("rooms", rooms),
+        ("landmarks", estimates),
+        ("corners", corners),
+    ):
+        jr.unique_ids(group, jr.child(path, key))
+    source = d.get("source", "uncorrected")
+    if not isinstance(source, str):
+        raise InputError("expected a string", where=jr.child(path, "source"))
+    return FloorMap(
+        walls=walls,
+        hallways=hallways,
+        rooms=rooms,
+        landmarks=estimates,
+        corners=corners,
+        source=source,
+        extra=jr.extra(d, ("walls", "hallways", "rooms", "landmarks", "corners", "source")),
+    )
+
+
+def _map_room(r: dict[str, Any], p: str) -> Room:
+    circle = None
+    if r.get("circle") is not None:
+        cp = jr.child(p, "circle")
+        c = jr.obj(r["circle"], cp)
+        cx, cy = jr.point(jr.required(c, "center", cp), jr.child(cp, "center"))
+        radius = jr.number(jr.required(c, "radius", cp), jr.child(cp, "radius"))
+        if radius <= 0:
+            raise InputError("must be > 0", where=jr.child(cp, "radius"))
+        circle = Circle(cx, cy, radius)
+    return Room(
+        id=jr.string(jr.required(r, "id", p), jr.child(p, "id")),
+        polygon=jr.ring(jr.required(r, "polygon", p), jr.child(p, "polygon")),
+        shape=jr.choice(r.get("shape", "polygon"), ROOM_SHAPES, jr.child(p, "shape")),
+        door=jr.optional_string(r, "door", p),
+        circle=circle,
+        extra=jr.extra(r, ("id", "polygon", "shape", "door", "circle")),
+    )
+
+
+def _truth(value: Any, path: str) -> Truth:
+    d = jr.obj(value, path)
+    lpath, hpath, rpath = (jr.child(path, k) for k in ("landmarks", "hallways", "rooms"))
+    landmarks = []
+    for i, v in enumerate(jr.array(d.get("landmarks", []), lpath)):
+        p = jr.child(lpath, i)
+        e = jr.obj(v, p)
+        landmarks.append(
+            TruthLandmark(
+                id=jr.string(jr.required(e, "id", p), jr.child(p, "id")),
+                x=jr.number(jr.required(e, "x", p), jr.child(p, "x")),
+                y=jr.number(jr.required(e, "y", p), jr.child(p, "y")),
+                phi=float(np.mod(jr.number(jr.required(e, "phi", p), jr.child(p, "phi")), np.pi)),
+                extra=jr.extra(e, ("id", "x", "y", "phi")),
+            )
+        )
+
+    def areas(items: Any, apath: str, rooms: bool) -> list[TruthArea]:
+        out = []
+        for i, v in enumerate(jr.array(items, apath)):
+            p = jr.child(apath, i)
+            a = jr.obj(v, p)
+            shape = None
+            if rooms and a.get("shape") is not None:
+                shape = jr.choice(a["shape"], ROOM_SHAPES, jr.child(p, "shape"))
+            out.append(
+                TruthArea(
+                    id=jr.string(jr.required(a, "id", p), jr.child(p, "id")),
+                    polygon=jr.ring(jr.required(a, "polygon", p), jr.child(p, "polygon")),
+                    door=jr.optional_string(a, "door", p) if rooms else None,
+                    shape=shape,
+                    extra=jr.extra(
+                        a, ("id", "polygon", "door", "shape") if rooms else ("id", "polygon")
+                    ),
+                )
+            )
+        return out
+
+    truth = Truth(
+        landmarks=landmarks,
+        hallways=areas(d.get("hallways", []), hpath, rooms=False),
+        rooms=areas(d.get("rooms", []), rpath, rooms=True),
+        extra=jr.extra(d, ("landmarks", "hallways", "rooms")),
+    )
+    jr.unique_ids(truth.landmarks, lpath)
+    jr.unique_ids(truth.hallways, hpath)
+    jr.unique_ids(truth.rooms, rpath)
+    truth_ids = {lm.id for lm in truth.landmarks}
+    for i, room in enumerate(truth.rooms):
+        if room.door is not None and room.door not in truth_ids:
+            raise InputError(
+                f"door {room.door!r} is not a truth landmark",
+                where=jr.child(jr.child(rpath, i), "door"),
+            )
+    return truth
+
+
+def _check_references(doc: Document) -> None:
+    """Traces must name doors that exist, and rooms the document knows of."""
+    landmarks = doc.landmark_index()
+    rooms = {lm.room for lm in doc.landmarks if lm.room}
+    if doc.map is not None:
+        rooms |= {r.id for r in doc.map.rooms}
+    if doc.truth is not None:
+        rooms |= {r.id for r in doc.truth.rooms}
+    for i, trace in enumerate(doc.traces):
+        path = jr.child("traces", i)
+        if trace.door is not None:
+            if trace.door not in landmarks:
+                raise InputError(
+                    f"unknown door {trace.door!r}: no landmark has that id",
+                    where=jr.child(path, "door"),
+                )
+            door_room = landmarks[trace.door].room
+            if trace.room is not None and door_room is not None and door_room != trace.room:
+                raise InputError(
+                    f"room {trace.room!r} differs from the room of door {trace.door!r} "
+                    f"({door_room!r})",
+                    where=jr.child(path, "room"),
+                )
+        if trace.room is not None and trace.room not in rooms:
+            raise InputError(
+                f"unknown room {trace.room!r}: no door, map room or truth room has that id",
+                where=jr.child(path, "room"),
+            )
+
+
+# ---------------------------------------------------------------- writing
+
+
+def _ring_out(polygon: np.ndarray) -> list[list[float]]:
+    return np.asarray(polygon, dtype=np.float64).tolist()
+
+
+def document_to_dict(doc: Document) -> dict[str, Any]:
+    """The JSON object for ``doc``, unknown keys included."""
+    out: dict[str, Any] = {"format": FORMAT_NAME, "version": FORMAT_VERSION, "units": "m"}
+    if doc.name is not None:
+        out["name"] = doc.name
+    if doc.georef is not None:
+        out["georef"] = dict(doc.georef)
+    out["landmarks"] = [_landmark_out(lm) for lm in doc.landmarks]
+    out["traces"] = [_trace_out(t) for t in doc.traces]
+    if doc.map is not None:
+        out["map"] = map_to_dict(doc.map)
+    if doc.truth is not None:
+        out["truth"] = truth_to_dict(doc.truth)
+    for key, value in doc.extra.items():
+        out.setdefault(key, value)
+    return out
+
+
+def _landmark_out(lm: Landmark) -> dict[str, Any]:
+    out: dict[str, Any] = {"id": lm.id, "kind": lm.kind}
+    if lm.room is not None:
+        out["room"] = lm.room
+    samples = {k: getattr(lm.samples, k).tolist() for k in SAMPLE_FIELDS}
+    extra = dict(lm.extra)
+    samples.update(extra.pop("samples", {}))
+    out["samples"] = samples
+    out.update(extra)
+    return out
+
+
+def _trace_out(t: Trace) -> dict[str, Any]:
+    out: dict[str, Any] = {"id": t.id, "kind": t.kind}
+    if t.room is not None:
+        out["room"] = t.room
+    if t.door is not None:
+        out["door"] = t.door
+    out["points"] = t.points.tolist()
+    if t.t is not None:
+        out["t"] = t.t.tolist()
+    out.update(t.extra)
+    return out
+
+
+def _hallway_out(h: Hallway) -> dict[str, Any]:
+    out: dict[str, Any] = {"id": h.id, "polygon": _ring_out(h.polygon), "walls": list(h.walls)}
+    if h.holes:
+        out["holes"] = [_ring_out(hole) for hole in h.holes]
+    return {**out, **h.extra}
+
+
+def map_to_dict(m: FloorMap) -> dict[str, Any]:
+    """The JSON object of a floor plan (floored's own design; see README)."""
+    rooms = []
+    for r in m.rooms:
+        room: dict[str, Any] = {"id": r.id, "shape": r.shape, "polygon": _ring_out(r.polygon)}
+        if r.door is not None:
+            room["door"] = r.door
+        if r.circle is not None:
+            room["circle"] = {"center": [r.circle.cx, r.circle.cy], "radius": r.circle.r}
+        rooms.append({**room, **r.extra})
+    return {
+        "source": m.source,
+        "walls": [
+            {"id": w.id, "a": list(w.a), "b": list(w.b), "landmarks": list(w.landmarks), **w.extra}
+            for w in m.walls
+        ],
+        "hallways": [_hallway_out(h) for h in m.hallways],
+        "rooms": rooms,
+        "landmarks": [
+            {"id": e.id, "x": e.x, "y": e.y, "phi": e.phi, **e.extra} for e in m.landmarks
+        ],
+        "corners": [
+            {
+                "id": c.id,
+                "x": c.x,
+                "y": c.y,
+                "angle_deg": c.angle_deg,
+                "status": c.status,
+                "hallways": list(c.hallways),
+                **c.extra,
+            }
+            for c in m.corners
+        ],
+        **m.extra,
+    }
+
+
+def truth_to_dict(t: Truth) -> dict[str, Any]:
+    """The JSON object of a ground truth."""
+
+    def area(a: TruthArea) -> dict[str, Any]:
+        out: dict[str, Any] = {"id": a.id, "polygon": _ring_out(a.polygon)}
+        if a.door is not None:
+            out["door"] = a.door
+        if a.shape is not None:
+            out["shape"] = a.shape
+        return {**out, **a.extra}
+
+    return {
+        "landmarks": [
+            {"id": lm.id, "x": lm.x, "y": lm.y, "phi": lm.phi, **lm.extra} for lm in t.landmarks
+        ],
+        "hallways": [area(h) for h in t.hallways],
+        "rooms": [area(r) for r in t.rooms],
+        **t.extra,
+    }
+
+
+def dumps_document(doc: Document) -> bytes:
+    """The document as compact UTF-8 JSON text."""
+    text = json.dumps(
+        document_to_dict(doc), ensure_ascii=False, separators=(",", ":"), allow_nan=False
+    )
+    return text.encode("utf-8") + b"\n"
+
+
+def save_document(doc: Document, path: str | os.PathLike[str]) -> None:
+    """Write ``doc`` to ``path`` atomically (temporary file, fsync, rename)."""
+    data = dumps_document(doc)
+    write_atomic(path, lambda handle: handle.write(data))

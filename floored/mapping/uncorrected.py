@@ -1,0 +1,121 @@
+"""The uncorrected map: what the crowdsourced data implies before any structure cue.
+
+It is drawn the way prior systems (Jigsaw's occupancy grid from traces) drew it, and is
+both what a surveyor sees on opening a raw file and the "Input" row of every comparison:
+
+- landmark estimates and walls from each landmark's highest-weight sample;
+- hallway area: the hallway traces buffered by half a hallway width, where the width is
+  estimated from how far the landmarks' walls lie from the traces that pass them;
+- rooms: the outline of each room's trace, moved so that it starts at its door's best
+  sample (a room trace starts at its door, FORMAT.md section 1).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import shapely
+from shapely.geometry import LineString, Polygon
+
+from floored.geometry import exterior_ring, polygon_parts, ring_polygon, union
+from floored.model import (
+    Document,
+    FloorMap,
+    Hallway,
+    LandmarkEstimate,
+    Room,
+    Trace,
+    Wall,
+)
+
+DEFAULT_HALLWAY_WIDTH = 2.4
+"""Metres; used when no landmark lies near a hallway trace to measure the width from."""
+MIN_HALLWAY_WIDTH = 1.0
+MAX_HALLWAY_WIDTH = 6.0
+NEAR_TRACE = 4.0
+"""A landmark farther than this from every hallway trace says nothing about its width."""
+SIMPLIFY = 0.05
+"""Metres of outline simplification: below what a surveyor can see, keeps files small."""
+
+
+def current_map(doc: Document) -> FloorMap:
+    """The document's plan, or the uncorrected map when it has none yet (a raw input)."""
+    return doc.map if doc.map is not None else build_uncorrected_map(doc)
+
+
+def build_uncorrected_map(doc: Document) -> FloorMap:
+    """Build the uncorrected map of ``doc`` from its landmarks and traces."""
+    estimates, walls = [], []
+    for lm in doc.landmarks:
+        x, y, phi, wl, wr = lm.samples.best()
+        estimates.append(LandmarkEstimate(id=lm.id, x=x, y=y, phi=phi))
+        u = np.array([np.cos(phi), np.sin(phi)])
+        p = np.array([x, y])
+        a, b = p - wl * u, p + wr * u
+        walls.append(
+            Wall(
+                id=f"W{lm.id}",
+                a=(float(a[0]), float(a[1])),
+                b=(float(b[0]), float(b[1])),
+                landmarks=[lm.id],
+            )
+        )
+    hallway_traces = [t for t in doc.traces if t.kind == "hallway"]
+    width = estimate_hallway_width(hallway_traces, estimates)
+    return FloorMap(
+        walls=walls,
+        hallways=trace_hallways(hallway_traces, width),
+        rooms=trace_rooms(doc, estimates),
+        landmarks=estimates,
+        source="uncorrected",
+        extra={"hallway_width": round(width, 3)},
+    )
+
+
+def estimate_hallway_width(traces: list[Trace], estimates: list[LandmarkEstimate]) -> float:
+    """Twice the median distance from a landmark to the nearest hallway trace.
+
+    People walk near a hallway's middle and landmarks sit on its walls, so that distance
+    is about half the width. Clamped to a plausible range; a default without evidence.
+    """
+    if not traces or not estimates:
+        return DEFAULT_HALLWAY_WIDTH
+    lines = shapely.union_all([LineString(t.points) for t in traces])
+    points = shapely.points([(e.x, e.y) for e in estimates])
+    d = shapely.distance(points, lines)
+    d = d[d < NEAR_TRACE]
+    if len(d) == 0:
+        return DEFAULT_HALLWAY_WIDTH
+    return float(np.clip(2.0 * np.median(d), MIN_HALLWAY_WIDTH, MAX_HALLWAY_WIDTH))
+
+
+def trace_hallways(traces: list[Trace], width: float) -> list[Hallway]:
+    """Hallway areas: the union of the traces buffered by half the width, one per part."""
+    if not traces:
+        return []
+    area = union(LineString(t.points).buffer(width / 2, cap_style="flat") for t in traces)
+    hallways = []
+    for i, part in enumerate(polygon_parts(area.simplify(SIMPLIFY)), start=1):
+        holes = [np.asarray(r.coords)[:-1] for r in part.interiors]
+        hallways.append(Hallway(id=f"H{i}", polygon=exterior_ring(part), holes=holes))
+    return hallways
+
+
+def trace_rooms(doc: Document, estimates: list[LandmarkEstimate]) -> list[Room]:
+    """One room per room id: the outline of its longest trace, started at its door."""
+    best = {e.id: (e.x, e.y) for e in estimates}
+    by_room: dict[str, Trace] = {}
+    for t in doc.traces:
+        if t.kind == "room" and t.room is not None:
+            if t.room not in by_room or len(t.points) > len(by_room[t.room].points):
+                by_room[t.room] = t
+    rooms = []
+    for room_id, t in by_room.items():
+        points = t.points
+        if t.door in best:
+            points = points - points[0] + np.asarray(best[t.door])
+        parts = polygon_parts(ring_polygon(points).simplify(SIMPLIFY))
+        if not parts:
+            continue
+        outline: Polygon = parts[0]
+        rooms.append(Room(id=room_id, polygon=exterior_ring(outline), shape="polygon", door=t.door))
+    return rooms

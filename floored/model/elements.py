@@ -1,0 +1,161 @@
+"""The elements of a floor: landmarks, traces, and the plan's walls, hallways, rooms, corners.
+
+Every element keeps the keys it was loaded with but does not understand in ``extra``,
+so that loading and saving a document never drops data (FORMAT.md section 1).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from floored.model.samples import Samples
+
+LANDMARK_KINDS = ("door", "poster", "other")
+TRACE_KINDS = ("hallway", "room")
+ROOM_SHAPES = ("rectangle", "circle", "polygon")
+CORNER_STATUSES = ("proposed", "accepted", "rejected")
+
+Extra = dict[str, Any]
+
+
+@dataclass
+class Landmark:
+    """A door, poster or other feature on a wall, as a cloud of particle samples."""
+
+    id: str
+    kind: str
+    samples: Samples
+    room: str | None = None
+    extra: Extra = field(default_factory=dict)
+
+
+@dataclass
+class Trace:
+    """A walk reconstructed from inertial data; room traces are closed loops from a door."""
+
+    id: str
+    kind: str
+    points: np.ndarray  # (N, 2) float64
+    room: str | None = None
+    door: str | None = None
+    t: np.ndarray | None = None
+    extra: Extra = field(default_factory=dict)
+
+
+@dataclass
+class Wall:
+    """A straight wall segment from ``a`` to ``b``, with the landmarks merged into it."""
+
+    id: str
+    a: tuple[float, float]
+    b: tuple[float, float]
+    landmarks: list[str] = field(default_factory=list)
+    extra: Extra = field(default_factory=dict)
+
+
+@dataclass
+class Hallway:
+    """An accessible corridor area, optionally bounded by two named walls."""
+
+    id: str
+    polygon: np.ndarray  # (N, 2) exterior ring, not closed
+    walls: list[str] = field(default_factory=list)
+    holes: list[np.ndarray] = field(default_factory=list)  # interior rings (a loop corridor)
+    extra: Extra = field(default_factory=dict)
+
+
+@dataclass
+class Circle:
+    """A circle, kept beside a circular room's polygon so CAD can draw a true CIRCLE."""
+
+    cx: float
+    cy: float
+    r: float
+
+
+@dataclass
+class Room:
+    """A room area entered through ``door``; ``circle`` is set for circular rooms."""
+
+    id: str
+    polygon: np.ndarray  # (N, 2) exterior ring, not closed
+    shape: str = "polygon"
+    door: str | None = None
+    circle: Circle | None = None
+    extra: Extra = field(default_factory=dict)
+
+
+@dataclass
+class LandmarkEstimate:
+    """The plan's single best position and wall orientation for one landmark."""
+
+    id: str
+    x: float
+    y: float
+    phi: float
+    extra: Extra = field(default_factory=dict)
+
+
+@dataclass
+class Corner:
+    """Where hallways meet, with the angle between them and its review status."""
+
+    id: str
+    x: float
+    y: float
+    angle_deg: float
+    status: str = "proposed"
+    hallways: list[str] = field(default_factory=list)
+    extra: Extra = field(default_factory=dict)
+
+
+@dataclass
+class FloorMap:
+    """The current floor plan: what floored draws, edits, evaluates and exports.
+
+    ``source`` says how it was made: ``"uncorrected"`` (built from the data as it is)
+    or ``"optimized"`` (after structure cues).
+    """
+
+    walls: list[Wall] = field(default_factory=list)
+    hallways: list[Hallway] = field(default_factory=list)
+    rooms: list[Room] = field(default_factory=list)
+    landmarks: list[LandmarkEstimate] = field(default_factory=list)
+    corners: list[Corner] = field(default_factory=list)
+    source: str = "uncorrected"
+    extra: Extra = field(default_factory=dict)
+
+
+@dataclass
+class TruthLandmark:
+    """A landmark's true location and wall orientation."""
+
+    id: str
+    x: float
+    y: float
+    phi: float
+    extra: Extra = field(default_factory=dict)
+
+
+@dataclass
+class TruthArea:
+    """A true hallway or room outline; rooms also carry their door and shape label."""
+
+    id: str
+    polygon: np.ndarray
+    door: str | None = None
+    shape: str | None = None
+    extra: Extra = field(default_factory=dict)
+
+
+@dataclass
+class Truth:
+    """Ground truth for evaluation. No structure cue may read it."""
+
+    landmarks: list[TruthLandmark] = field(default_factory=list)
+    hallways: list[TruthArea] = field(default_factory=list)
+    rooms: list[TruthArea] = field(default_factory=list)
+    extra: Extra = field(default_factory=dict)

@@ -1,0 +1,108 @@
+"""The command line: exit codes, one-line errors, and no partial output (FORMAT.md sec. 3)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from floored import __version__
+from floored.cli import main
+
+
+@pytest.fixture
+def doc_file(doc_dict, tmp_path):
+    path = tmp_path / "tiny.floored.json"
+    path.write_text(json.dumps(doc_dict))
+    return path
+
+
+def test_version_and_help(capsys):
+    with pytest.raises(SystemExit) as info:
+        main(["--version"])
+    assert info.value.code == 0
+    assert capsys.readouterr().out.strip() == f"floored {__version__}"
+    for command in ("simulate", "evaluate", "export"):
+        with pytest.raises(SystemExit):
+            main([command, "--help"])
+        assert "example:" in capsys.readouterr().out
+
+
+def test_evaluate_prints_the_metrics_and_json(doc_file, capsys):
+    assert main(["evaluate", str(doc_file)]) == 0
+    out = capsys.readouterr().out
+    assert "hallway area" in out and "landmark location error" in out
+    assert main(["evaluate", str(doc_file), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert 0 <= data["hallway"]["f_score"] <= 1
+
+
+def test_evaluate_with_a_separate_truth_and_a_plot(doc_dict, tmp_path, capsys):
+    truth_doc = {
+        "format": "floored",
+        "version": 1,
+        "units": "m",
+        "landmarks": [],
+        "traces": [],
+        "truth": doc_dict.pop("truth"),
+    }
+    (tmp_path / "truth.json").write_text(json.dumps(truth_doc))
+    (tmp_path / "raw.json").write_text(json.dumps(doc_dict))
+    assert main(["evaluate", str(tmp_path / "raw.json")]) == 2
+    assert "no ground truth" in capsys.readouterr().err
+    plot = tmp_path / "cdf.png"
+    assert (
+        main(
+            [
+                "evaluate",
+                str(tmp_path / "raw.json"),
+                "--truth",
+                str(tmp_path / "truth.json"),
+                "--plot",
+                str(plot),
+            ]
+        )
+        == 0
+    )
+    assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_bad_input_is_exit_2_with_one_line_naming_file_and_place(doc_dict, tmp_path, capsys):
+    doc_dict["landmarks"][1]["samples"]["phi"][3] = "north"
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps(doc_dict))
+    out = tmp_path / "out.geojson"
+    assert main(["export", str(bad), "--to", "geojson", "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err == f"floored: {bad}: landmarks[1].samples.phi[3]: expected a number, got a string\n"
+    assert not out.exists()
+
+
+def test_usage_errors_are_exit_2_on_one_line(capsys):
+    assert main(["export", "x.json", "--to", "bmp", "-o", "y"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "invalid choice: 'bmp'" in err
+    assert main(["frobnicate"]) == 2
+
+
+def test_unwritable_output_is_exit_2_and_leaves_nothing(doc_file, tmp_path, capsys):
+    target = tmp_path / "missing-dir" / "out.geojson"
+    assert main(["export", str(doc_file), "--to", "geojson", "-o", str(target)]) == 2
+    assert "cannot write" in capsys.readouterr().err
+    assert not target.parent.exists()
+
+
+def test_no_traceback_from_the_real_process(tmp_path):
+    bad = tmp_path / "bad.json"
+    bad.write_text("{not json")
+    proc = subprocess.run(
+        [sys.executable, "-m", "floored", "evaluate", str(bad)],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert proc.returncode == 2
+    assert proc.stderr.strip().count("\n") == 0
+    assert "Traceback" not in proc.stderr and "bad.json: line 1 column 2" in proc.stderr
