@@ -1,0 +1,39 @@
+# Two-command set-up on a fresh Debian 12:  make test  (or make demo / make gui)
+PY ?= $(shell command -v python3.11 || command -v python3)
+VENV = .venv
+STAMP = $(VENV)/.installed
+
+# Folders that ruff looks at (bench/ may not exist yet in a fresh clone).
+LINT_DIRS = $(wildcard floored tests bench)
+
+.PHONY: install test demo gui bench lint clean
+
+install: $(STAMP)
+
+$(STAMP): pyproject.toml scripts/system-packages.txt
+	bash scripts/setup-system.sh
+	test -x $(VENV)/bin/python || $(PY) -m venv $(VENV)
+	$(VENV)/bin/python -m pip install -q --upgrade pip
+	$(VENV)/bin/pip install -q -e '.[test]'
+	touch $@
+
+test: $(STAMP)
+	QT_QPA_PLATFORM=offscreen $(VENV)/bin/ruff check $(LINT_DIRS)
+	QT_QPA_PLATFORM=offscreen $(VENV)/bin/python -m pytest
+
+demo: $(STAMP)
+	mkdir -p out && $(VENV)/bin/floored simulate --building lab --seed 1 -o out/lab.floored.json && $(VENV)/bin/floored evaluate out/lab.floored.json
+
+gui: $(STAMP)
+	$(VENV)/bin/floored gui
+
+bench: $(STAMP)
+	$(VENV)/bin/python bench/accuracy.py
+	$(VENV)/bin/python bench/io_speed.py
+
+lint: $(STAMP)
+	$(VENV)/bin/ruff check $(LINT_DIRS)
+	$(VENV)/bin/ruff format --check $(LINT_DIRS)
+
+clean:
+	rm -rf $(VENV) out
