@@ -247,3 +247,15 @@ def test_unwritable_folder_is_an_input_error(doc_dict, tmp_path):
     doc = parse_document(doc_dict)
     with pytest.raises(InputError, match="cannot write"):
         save_document(doc, tmp_path / "no" / "such" / "dir" / "out.json")
+
+
+def test_save_keeps_the_usual_file_permissions(doc_dict, tmp_path):
+    doc = parse_document(doc_dict)
+    fresh = tmp_path / "fresh.floored.json"
+    save_document(doc, fresh)
+    umask = os.umask(0)
+    os.umask(umask)
+    assert fresh.stat().st_mode & 0o777 == 0o666 & ~umask
+    fresh.chmod(0o640)
+    save_document(doc, fresh)
+    assert fresh.stat().st_mode & 0o777 == 0o640

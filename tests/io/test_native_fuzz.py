@@ -6,7 +6,7 @@ import copy
 import json
 from typing import Any
 
-from conftest import make_doc_dict
+from sample_docs import make_doc_dict
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
