@@ -3,6 +3,14 @@
 The defaults give inputs like the paper's "input" maps (section V): the best landmark
 samples are off by about 2 m at the 90th percentile and a few degrees in orientation,
 hallways skew after turns and room traces come out smaller than their rooms.
+
+The errors are structured, as in a real crowdsourced map. Walks enter the map through
+two or three entrances where they get a good fix; every other walk is placed by matching
+it to the landmarks mapped so far, so the map stays in the frame of its early walks and
+keeps their turn errors. Those come from each walk's random turn errors and from a
+gyroscope scale error shared by all walks (one phone model under-reading every turn by a
+couple of percent), so a hallway reached after a turn comes out rotated about the turn by
+a degree or a few, with its landmarks and the rooms off it (paper, section IV-B).
 """
 
 from __future__ import annotations
@@ -43,7 +51,7 @@ class NoiseModel:
 
     # --- pedestrian dead reckoning errors ---
     #: Per-walk step-length scale error (fraction) and per-step length noise (m).
-    pdr_scale_sd: float = 0.03
+    pdr_scale_sd: float = 0.02
     pdr_step_sd: float = 0.05
     #: Gyroscope bias at the start of a walk (deg/step) and its random walk (deg/step/step).
     gyro_bias_sd: float = 0.015
@@ -52,10 +60,14 @@ class NoiseModel:
     gyro_white_sd: float = 0.1
     #: Gyroscope scale error (fraction of every turn's angle), per walk.
     gyro_scale_sd: float = 0.01
+    #: Gyroscope scale error shared by every walk of a simulation (the phone model: its
+    #: mean, negative = turns under-read, and the spread of the draw per simulation).
+    gyro_scale_shared: float = -0.02
+    gyro_scale_shared_sd: float = 0.01
     #: Heading error per 90 degrees of turning (deg), and the occasional bad turn.
-    turn_error_sd: float = 1.5
+    turn_error_sd: float = 1.0
     turn_outlier_prob: float = 0.1
-    turn_outlier_sd: float = 6.0
+    turn_outlier_sd: float = 4.0
     #: A step whose true heading changes more than this is a turn (deg).
     turn_threshold: float = 20.0
     #: Hand swing: an oscillating, non-accumulating heading error (deg; period in steps).
@@ -94,7 +106,27 @@ class NoiseModel:
     pf_roughen: float = 1.0
     #: Resample when the effective sample size falls below this fraction of M.
     pf_ess_fraction: float = 0.5
-    #: Start-pose fix of a hallway walk, and the particles' spread around it:
-    #: position (m) and heading (deg).
+    #: The particles' spread around a hallway walk's start fix: position (m), heading (deg).
     prior_pos_sd: float = 0.5
     prior_heading_sd: float = 2.0
+
+    # --- how walks are placed in the map ---
+    #: Number of entrances (hallway dead ends, or any hallway node on a floor without),
+    #: uniform in this range; a walk starting this close (m) to one starts from it.
+    entrances: tuple[int, int] = (2, 3)
+    entrance_radius_m: float = 3.0
+    #: The start fix a walk gets at an entrance (a known door: position m, heading deg).
+    entrance_pos_sd: float = 0.3
+    entrance_heading_sd: float = 1.0
+    #: Any other hallway walk is placed by fitting its dead-reckoned path rigidly to the
+    #: landmarks already mapped that it sees; the assumed noise of those matches: position
+    #: (m) and wall orientation (deg, hand swing included).
+    match_pos_sd: float = 0.7
+    match_phi_sd: float = 15.0
+    #: ... using the walk's first stretch: the mapped landmarks seen before its first
+    #: turn if there are this many distinct ones, else its first this many.
+    match_landmarks: int = 4
+    #: A walk that sees no mapped landmark and starts at no entrance gets a rough absolute
+    #: fix (as from Wi-Fi positioning): position (m) and heading (deg).
+    rough_pos_sd: float = 2.0
+    rough_heading_sd: float = 5.0

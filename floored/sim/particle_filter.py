@@ -9,9 +9,14 @@ Because the sighting is linear in world coordinates with isotropic noise, each
 landmark's Kalman filter has a scalar covariance shared by all particles; only the
 means are per particle. Particles are resampled when the effective sample size drops.
 
-A hallway walk starts from a rough fix of its start pose (as from a known entrance or
-an absolute positioning system); this bounds the drift of the map as a whole. A room
-walk starts at its door: it is placed by the particle's own estimate of the door.
+A hallway walk starts from a fix of its start pose, around which the particles spread:
+at an entrance a good one; otherwise ``match_start`` fits the walk's dead-reckoned path
+rigidly to the mapped landmarks it sees (all of them, positions and wall orientations,
+so that no single landmark's error places the walk). The re-sightings then weight the
+particles by their consistency with the map so far, so later walks are aligned to the
+map the early walks built and the map keeps those walks' turn errors: the structured
+distortion of a crowdsourced map. A room walk starts at its door: it is placed by the
+particle's own estimate of the door.
 """
 
 from __future__ import annotations
@@ -171,6 +176,65 @@ class LandmarkFilter:
         y = sn * local[..., 0] + c * local[..., 1]
         self._traj[:, : k + 1] = p[:, None, :] + np.stack([x, y], axis=2)
         self._head[:, : k + 1] += alpha[:, None]
+
+    def match_start(
+        self, steps: Steps, sightings: list[Sighting]
+    ) -> tuple[np.ndarray, float] | None:
+        """Start pose that best fits the walk to the mapped landmarks it sees (None: none).
+
+        Only the walk's first stretch is fitted, so that its own later turn errors do not
+        bend the fit: the mapped landmarks seen before its first turn when there are
+        ``match_landmarks`` of them, else its first ``match_landmarks`` mapped landmarks.
+        The walk is dead-reckoned as measured (its own frame); the rotation is the
+        precision-weighted mean of the wall-orientation matches (each known mod pi, the
+        side picked by the compass) and, with two or more landmarks, the rotation of a
+        Procrustes fit of the sighting positions; the translation matches the centroids.
+        """
+        nz = self.noise
+        known = sorted((s for s in sightings if self.known[s.landmark]), key=lambda s: s.step)
+        if not known:
+            return None
+        turns = np.flatnonzero(steps.turn)
+        first_turn = int(turns[0]) if len(turns) else steps.n + 1
+        straight = [s for s in known if s.step < first_turn]
+        if len({s.landmark for s in straight}) >= nz.match_landmarks:
+            known = straight
+        else:
+            distinct: list[int] = []
+            for i, s in enumerate(known):
+                if s.landmark not in distinct:
+                    distinct.append(s.landmark)
+                if len(distinct) > nz.match_landmarks:
+                    known = known[:i]
+                    break
+        d = steps.length[:, None] * np.stack([np.cos(steps.theta[1:]), np.sin(steps.theta[1:])], 1)
+        path = np.vstack([np.zeros(2), np.cumsum(d, axis=0)])
+        w = self.weights()
+        ks = np.array([s.step for s in known])
+        js = np.array([s.landmark for s in known])
+        th = steps.theta[ks]
+        z = path[ks] + _rotate_each(np.array([s.rel for s in known]), th)
+        mp = np.einsum("m,mnk->nk", w, self.mu[:, js])
+        mphi = 0.5 * np.angle(w @ np.exp(2j * self.phi[:, js]))
+        comp = np.array([s.compass for s in sightings]) - steps.theta[[s.step for s in sightings]]
+        a0 = float(np.angle(np.exp(1j * comp).mean()))
+        raw = mphi - (th + np.array([s.rel_phi for s in known]))
+        a_phi = a0 + wrap_half_pi(raw - a0)  # each match's rotation, on the compass's side
+        a_phi = a0 + float(np.angle(np.exp(1j * (a_phi - a0)).mean()))
+        prec_phi = len(known) / (nz.match_phi_sd * DEG) ** 2
+        zc, mc = z - z.mean(axis=0), mp - mp.mean(axis=0)
+        spread = float((zc**2).sum())
+        alpha = a_phi
+        if len(set(js.tolist())) >= 2 and spread > 1e-6:
+            cross = float((zc[:, 0] * mc[:, 1] - zc[:, 1] * mc[:, 0]).sum())
+            dot = float((zc * mc).sum())
+            a_pos = a_phi + float(np.angle(np.exp(1j * (np.arctan2(cross, dot) - a_phi))))
+            prec_pos = spread / nz.match_pos_sd**2
+            alpha = (prec_phi * a_phi + prec_pos * a_pos) / (prec_phi + prec_pos)
+        c, sn = np.cos(alpha), np.sin(alpha)
+        zr = z.mean(axis=0)
+        start = mp.mean(axis=0) - np.array([c * zr[0] - sn * zr[1], sn * zr[0] + c * zr[1]])
+        return start, float(alpha + steps.theta[0])
 
     # ------------------------------------------------------------- sightings
     def _apply(self, s: Sighting) -> None:

@@ -3,7 +3,10 @@
 The phone counts steps (with a per-walk scale error and per-step noise) and integrates
 the gyroscope for heading: a slowly drifting bias, white noise, a scale error and a few
 degrees of error at every turn (sometimes much more), plus hand swing, an oscillating
-heading error that does not accumulate (paper, section IV-B).
+heading error that does not accumulate (paper, section IV-B). The scale error has a part
+shared by all walks of a simulation (``gyro_scale``: the phone model), so every walk
+under- or over-reads its turns the same way and the map's hallways after turns skew
+consistently.
 """
 
 from __future__ import annotations
@@ -54,9 +57,16 @@ def step_path(
 
 
 def measure_steps(
-    pos: np.ndarray, heading: np.ndarray, rng: np.random.Generator, noise: NoiseModel
+    pos: np.ndarray,
+    heading: np.ndarray,
+    rng: np.random.Generator,
+    noise: NoiseModel,
+    gyro_scale: float = 0.0,
 ) -> Steps:
-    """Simulate the phone's step lengths and relative headings for a true walk."""
+    """Simulate the phone's step lengths and relative headings for a true walk.
+
+    ``gyro_scale``: the shared part of the gyroscope scale error (fraction of each turn).
+    """
     n = len(pos) - 1
     true_len = np.linalg.norm(np.diff(pos, axis=0), axis=1)
     scale = 1.0 + rng.normal(0.0, noise.pdr_scale_sd)
@@ -69,7 +79,7 @@ def measure_steps(
     turn_share = np.sqrt(np.abs(dh) / (np.pi / 2)) * (np.abs(dh) > noise.turn_threshold * deg / 2)
     outlier = rng.random(n - 1) < noise.turn_outlier_prob
     turn_sd = np.where(outlier, noise.turn_outlier_sd, noise.turn_error_sd) * deg
-    err = rng.normal(0.0, noise.gyro_scale_sd) * dh
+    err = (gyro_scale + rng.normal(0.0, noise.gyro_scale_sd)) * dh
     err = err + turn_share * rng.normal(0.0, 1.0, n - 1) * turn_sd
     bias = rng.normal(0.0, noise.gyro_bias_sd * deg) + np.cumsum(
         rng.normal(0.0, noise.gyro_bias_walk_sd * deg, n - 1)
@@ -86,7 +96,9 @@ def measure_steps(
     return Steps(pos=pos, heading=heading, length=length, theta=theta, turn=turn)
 
 
-def simulate_steps(path: np.ndarray, rng: np.random.Generator, noise: NoiseModel) -> Steps:
+def simulate_steps(
+    path: np.ndarray, rng: np.random.Generator, noise: NoiseModel, gyro_scale: float = 0.0
+) -> Steps:
     """Walk ``path`` and measure it: the PDR record of one user's walk."""
     pos, heading = step_path(path, rng, noise)
-    return measure_steps(pos, heading, rng, noise)
+    return measure_steps(pos, heading, rng, noise, gyro_scale)

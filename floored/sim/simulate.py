@@ -4,6 +4,16 @@ Pipeline: plan walks through the truth (hallways end to end both ways, one perim
 per room), step and measure them with PDR noise, generate landmark sightings, run the
 landmark particle filter, and write the result as a FORMAT.md document whose traces are
 the best particle's trajectories, in the same frame as the landmark samples.
+
+How walks are placed makes the errors structured, as in a real crowdsourced map. One or
+three hallway dead ends are entrances: a walk starting there gets a good fix of its start
+pose. The filter takes the entrance walks first, then always the walk that sees the most
+landmarks mapped so far; a hallway walk that does not start at an entrance is placed by
+fitting it to those landmarks (``LandmarkFilter.match_start``) and its re-sightings
+weight the particles by their agreement with the map. So the map is in the frame of the
+early walks and keeps their turn errors (each walk's, plus a gyroscope scale error shared
+by all walks): a hallway reached after a turn is rotated about that turn, with its
+landmarks and the rooms off it.
 """
 
 from __future__ import annotations
@@ -14,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from floored.sim.floor import Floor, read_floor
-from floored.sim.hallway_graph import build_graph
+from floored.sim.hallway_graph import HallwayGraph, build_graph
 from floored.sim.noise import NoiseModel
 from floored.sim.particle_filter import LandmarkFilter
 from floored.sim.pdr import Steps, simulate_steps
@@ -33,6 +43,8 @@ class SimWalk:
     plan: PlannedWalk
     steps: Steps
     sightings: list[Sighting]
+    #: The walk starts at an entrance, where it gets a good fix of its start pose.
+    entrance: bool = False
 
 
 def simulate(
@@ -49,13 +61,15 @@ def simulate(
     walks = simulate_walks(floor, rng, noise)
     pf = LandmarkFilter(len(floor.ids), n_particles, noise, rng)
     order = _order(walks, len(floor.ids))
-    known = np.zeros(len(floor.ids), dtype=bool)
     for w in order:
         start = None
-        if w.plan.kind != "room" or not known[w.plan.door]:
-            start = _start_fix(w.steps, rng, noise)
+        if w.entrance:
+            start = _start_fix(w.steps, rng, noise.entrance_pos_sd, noise.entrance_heading_sd)
+        elif w.plan.kind != "room" or not pf.known[w.plan.door]:
+            start = pf.match_start(w.steps, w.sightings)
+            if start is None:
+                start = _start_fix(w.steps, rng, noise.rough_pos_sd, noise.rough_heading_sd)
         pf.process_walk(w.steps, w.sightings, start, loop=w.plan.kind == "room")
-        known[[s.landmark for s in w.sightings]] = True
     by_walk = {id(w): t for w, t in zip(order, pf.best_trajectories())}
     doc = {
         "format": "floored",
@@ -72,30 +86,49 @@ def simulate(
 
 
 def simulate_walks(floor: Floor, rng: np.random.Generator, noise: NoiseModel) -> list[SimWalk]:
-    """Plan, step and measure every walk: hallways first, then rooms, then a survey walk."""
+    """Plan, step and measure every walk: hallways first, then rooms, then a survey walk.
+
+    All walks share one gyroscope scale error (the phone model), drawn here.
+    """
     out: list[SimWalk] = []
     lm = floor.landmarks
+    gyro = float(rng.normal(noise.gyro_scale_shared, noise.gyro_scale_shared_sd))
     if floor.hallways:
         graph = build_graph(floor.hallways)
         plans = plan_hallway_walks(graph, [r.half_wid for r in floor.hallways], rng, noise)
+        doors = _entrances(graph, rng, noise)
         for p in plans:
-            steps = simulate_steps(p.path, rng, noise)
-            out.append(SimWalk(p, steps, hallway_sightings(steps, lm, rng, noise)))
+            steps = simulate_steps(p.path, rng, noise, gyro)
+            near = np.linalg.norm(doors - p.path[0], axis=1).min() < noise.entrance_radius_m
+            out.append(SimWalk(p, steps, hallway_sightings(steps, lm, rng, noise), bool(near)))
+        if out and not any(w.entrance for w in out):
+            out[0].entrance = True  # the first walk's start is the entrance
     for room in floor.rooms:
         door = room.door
         path = plan_room_walk(room.ring, lm.xy[door], float(lm.phi[door]), rng, noise)
         p = PlannedWalk("room", path, room=room.id, door=door)
-        steps = simulate_steps(path, rng, noise)
+        steps = simulate_steps(path, rng, noise, gyro)
         out.append(SimWalk(p, steps, room_sightings(steps, door, lm, rng, noise)))
     seen = {s.landmark for w in out for s in w.sightings}
     unseen = [j for j in range(len(floor.ids)) if j not in seen]
     if unseen:
-        out.append(_survey(floor, unseen, rng, noise))
+        out.append(_survey(floor, unseen, rng, noise, gyro))
     return out
 
 
+def _entrances(graph: HallwayGraph, rng: np.random.Generator, noise: NoiseModel) -> np.ndarray:
+    """Positions of the floor's entrances: some hallway dead ends (any nodes when none)."""
+    nodes = np.array(graph.nodes).reshape(-1, 2)
+    degree = np.array([len(a) for a in graph.adjacency()], dtype=int)
+    pool = np.flatnonzero(degree == 1)
+    if len(pool) == 0:
+        pool = np.arange(len(nodes))
+    n = min(len(pool), int(rng.integers(noise.entrances[0], noise.entrances[1] + 1)))
+    return nodes[rng.choice(pool, size=n, replace=False)]
+
+
 def _survey(
-    floor: Floor, unseen: list[int], rng: np.random.Generator, noise: NoiseModel
+    floor: Floor, unseen: list[int], rng: np.random.Generator, noise: NoiseModel, gyro: float
 ) -> SimWalk:
     """A walk that visits landmarks no other walk sees (only for unusual truth files)."""
     lm = floor.landmarks
@@ -104,7 +137,7 @@ def _survey(
     if len(stops) == 1:
         u = np.array([np.cos(lm.phi[unseen[0]]), np.sin(lm.phi[unseen[0]])])
         stops = np.vstack([stops - u, stops + u])
-    steps = simulate_steps(stops, rng, noise)
+    steps = simulate_steps(stops, rng, noise, gyro)
     found = []
     for j in unseen:
         k = int(np.argmin(np.linalg.norm(steps.pos - lm.xy[j], axis=1)))
@@ -113,11 +146,27 @@ def _survey(
 
 
 def _order(walks: list[SimWalk], n_landmarks: int) -> list[SimWalk]:
-    """Processing order: the first walk, then always the next one that sees a mapped landmark."""
+    """Processing order: entrance walks first, then always the walk that sees most mapped ones.
+
+    Among entrance walks, and then among the rest, the walk seeing the most distinct mapped
+    landmarks goes next (ties: the earlier walk); the first walk is an entrance walk.
+    """
     known = np.zeros(n_landmarks, dtype=bool)
     left, out = list(range(len(walks))), []
     while left:
-        i = next((i for i in left if any(known[s.landmark] for s in walks[i].sightings)), left[0])
+        score = [
+            (
+                walks[i].entrance,
+                len({s.landmark for s in walks[i].sightings if known[s.landmark]}),
+                walks[i].entrance,
+            )
+            for i in left
+        ]
+        best = max(score)
+        if best[1] == 0:
+            i = next((i for i in left if walks[i].entrance), left[0])
+        else:
+            i = left[score.index(best)]
         left.remove(i)
         pick = walks[i]
         out.append(pick)
@@ -127,11 +176,11 @@ def _order(walks: list[SimWalk], n_landmarks: int) -> list[SimWalk]:
 
 
 def _start_fix(
-    steps: Steps, rng: np.random.Generator, noise: NoiseModel
+    steps: Steps, rng: np.random.Generator, pos_sd: float, heading_sd: float
 ) -> tuple[np.ndarray, float]:
-    """A rough measurement of where a walk starts and which way it heads."""
-    pos = steps.pos[0] + rng.normal(0.0, noise.prior_pos_sd, 2)
-    return pos, float(steps.heading[0] + rng.normal(0.0, noise.prior_heading_sd * np.pi / 180))
+    """A measurement of where a walk starts (m) and which way it heads (sd in deg)."""
+    pos = steps.pos[0] + rng.normal(0.0, pos_sd, 2)
+    return pos, float(steps.heading[0] + rng.normal(0.0, heading_sd * np.pi / 180))
 
 
 def _r(a: np.ndarray) -> list:

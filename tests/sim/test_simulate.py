@@ -186,6 +186,8 @@ def test_noise_free_simulation_is_exact() -> None:
         "gyro_scale_sd", "turn_error_sd", "turn_outlier_sd", "swing_amp", "swing_white_sd",
         "sight_pos_sd_per_m", "sight_wall_rel_sd", "compass_sd", "pf_scale_sd", "pf_step_sd",
         "pf_bias_sd", "pf_heading_sd", "pf_turn_sd", "prior_pos_sd", "prior_heading_sd",
+        "gyro_scale_shared", "gyro_scale_shared_sd", "entrance_pos_sd", "entrance_heading_sd",
+        "rough_pos_sd", "rough_heading_sd",
     ]  # fmt: skip
     tiny = {"sight_pos_sd": 1e-4, "sight_phi_sd": 1e-4, "sight_wall_abs_sd": 1e-4}
     quiet = NoiseModel(**dict.fromkeys(zero, 0.0), **tiny)
@@ -199,3 +201,49 @@ def test_error_statistics_in_a_sane_band() -> None:
     loc_all, ori_all = np.concatenate(loc), np.concatenate(ori)
     assert 0.5 < np.percentile(loc_all, 90) < 5.0
     assert 0.5 < np.percentile(ori_all, 90) < 15.0
+
+
+def _hallway_skews(d: dict) -> list[tuple[float, float]]:
+    """Per truth hallway with 3+ wall landmarks: (rotation deg, correlation) of the skew.
+
+    The best samples' across-wall errors are regressed on the landmarks' positions along
+    the hallway: a hallway rotated about a turn shows as a slope (the rotation), and the
+    across-wall error then correlates with the distance along the hallway.
+    """
+    from floored.sim.floor import read_floor
+
+    floor = read_floor(d["truth"])
+    lm = floor.landmarks
+    best = []
+    for e in d["landmarks"]:
+        s = e["samples"]
+        b = int(np.argmax(s["weight"]))
+        best.append((s["x"][b], s["y"][b]))
+    err = np.array(best) - lm.xy
+    out = []
+    for r in floor.hallways:
+        n = np.array([-r.u[1], r.u[0]])
+        along, side = (lm.xy - r.center) @ r.u, (lm.xy - r.center) @ n
+        parallel = np.abs(np.sin(lm.phi - math.atan2(r.u[1], r.u[0]))) < 0.1
+        on = parallel & (np.abs(np.abs(side) - r.half_wid) < 0.2) & (np.abs(along) <= r.half_len)
+        if on.sum() < 3:
+            continue
+        across = err[on] @ n
+        slope = np.polyfit(along[on], across, 1)[0]
+        out.append((math.degrees(math.atan(slope)), float(np.corrcoef(along[on], across)[0, 1])))
+    return out
+
+
+def test_hallways_skew_after_turns() -> None:
+    """Errors are structured: hallways come out rotated, not randomly scattered."""
+    skews = [
+        sk
+        for b in ("office", "lab")
+        for seed in (1, 2, 3)
+        for sk in _hallway_skews(doc(b, seed, 200))
+    ]
+    rotation = np.array([abs(r) for r, _ in skews])
+    corr = np.array([abs(c) for _, c in skews])
+    assert len(skews) >= 15
+    assert 0.8 < np.median(rotation) < 6.0
+    assert np.median(corr) > 0.7
