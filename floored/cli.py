@@ -126,10 +126,72 @@ def cmd_export(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _registry(args: argparse.Namespace):  # noqa: ANN202 - imported lazily
+    from floored.registry import Registry
+
+    folders = [p for p in os.environ.get("FLOORED_PLUGIN_PATH", "").split(os.pathsep) if p]
+    return Registry.discover(plugin_dirs=[*folders, *(args.plugins or [])])
+
+
+def _parse_sets(items: list[str]) -> dict[str, dict[str, str]]:
+    out: dict[str, dict[str, str]] = {}
+    for item in items:
+        name, sep, value = item.partition("=")
+        cue, dot, param = name.partition(".")
+        if not sep or not dot or not cue or not param:
+            raise InputError(f"--set {item!r}: expected CUE.PARAM=VALUE")
+        out.setdefault(cue, {})[param] = value
+    return out
+
+
+def cmd_optimize(args: argparse.Namespace) -> int:
+    """Run the structure cues headless and write the optimised document."""
+    from floored.io.native import load_document, save_document
+    from floored.pipeline import optimize
+
+    registry = _registry(args)
+    loaded = {r.id: r for r in registry.loaded()}
+    cue_ids = None
+    if args.cues:
+        cue_ids = [c.strip() for c in args.cues.split(",") if c.strip()]
+        unknown = [c for c in cue_ids if c not in loaded]
+        if unknown:
+            raise InputError(f"--cues: unknown cue {unknown[0]!r} (loaded: "
+                             f"{', '.join(loaded) or 'none'})")
+    sets = _parse_sets(args.set or [])
+    for cue_id, values in sets.items():
+        if cue_id not in loaded:
+            raise InputError(f"--set: unknown cue {cue_id!r} (loaded: {', '.join(loaded)})")
+        loaded[cue_id].cue_class.resolve_params(values)  # type: ignore[union-attr]
+    doc = load_document(args.doc)
+    report = optimize(doc, registry, cue_ids=cue_ids, params=sets)
+    save_document(doc, args.output)
+    print(report.table())
+    for record in registry.records:
+        if not record.loaded and record.status != "disabled":
+            print(f"not run: {record.id} ({record.status}: {record.error})")
+    print(f"wrote {args.output}")
+    return EXIT_OK
+
+
+def cmd_plugins(args: argparse.Namespace) -> int:
+    """List every registered cue and whether it loaded."""
+    registry = _registry(args)
+    rows = [("id", "name", "version", "origin", "status", "error")]
+    for r in sorted(registry.records, key=lambda r: (not r.loaded, r.id)):
+        rows.append((r.id, r.name, r.version, r.origin, r.status, r.error))
+    widths = [max(len(row[i]) for row in rows) for i in range(5)]
+    for row in rows:
+        print("  ".join(cell.ljust(widths[i]) for i, cell in enumerate(row[:5])) + "  " + row[5])
+    return EXIT_OK
+
+
 COMMANDS: dict[str, Callable[[argparse.Namespace], int]] = {
     "simulate": cmd_simulate,
     "evaluate": cmd_evaluate,
     "export": cmd_export,
+    "optimize": cmd_optimize,
+    "plugins": cmd_plugins,
 }
 
 
@@ -184,6 +246,37 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--truth", metavar="TRUTH", help="a document whose truth to use")
     p.add_argument("--json", action="store_true", help="print the metrics as JSON")
     p.add_argument("--plot", metavar="PNG", help="write CDFs of the landmark errors")
+
+    plugin_help = "also load the cues in this plugin folder (repeatable; see FLOORED_PLUGIN_PATH)"
+    p = sub.add_parser(
+        "optimize",
+        help="run the structure cues headless",
+        description="Run the structure cues in order (walls, corners, rooms, then plugins), "
+        "accept what each cue's default policy accepts, print a report and write OUT.",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog=_examples(
+            "floored optimize lab.floored.json -o lab-opt.floored.json",
+            "floored optimize lab.floored.json -o out.json --cues walls,corners "
+            "--set corners.tolerance_deg=8",
+        ),
+    )
+    p.add_argument("doc", metavar="DOC")
+    p.add_argument("-o", "--output", required=True, metavar="OUT")
+    p.add_argument("--cues", metavar="A,B", help="run only these cues (ids, comma-separated)")
+    p.add_argument(
+        "--set", action="append", metavar="CUE.PARAM=VALUE", help="set a cue parameter (repeatable)"
+    )
+    p.add_argument("--plugins", action="append", metavar="DIR", help=plugin_help)
+
+    p = sub.add_parser(
+        "plugins",
+        help="list every registered cue and whether it loaded",
+        description="List every cue found in the floored.cues entry points and plugin "
+        "folders: id, name, version, where it came from, status and error.",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog=_examples("floored plugins", "floored plugins --plugins ~/floored-cues"),
+    )
+    p.add_argument("--plugins", action="append", metavar="DIR", help=plugin_help)
 
     p = sub.add_parser(
         "export",

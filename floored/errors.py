@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import traceback
+from pathlib import Path
+
 
 class InputError(Exception):
     """Bad input: what is wrong, in which file, and where in it.
@@ -26,3 +29,10 @@ class InputError(Exception):
         parts = [p for p in (self.file, self.where) if p]
         parts.append(self.message)
         return ": ".join(parts)
+
+
+def one_line_error(exc: BaseException) -> str:
+    """An unexpected exception as one line with where it was raised, for reports."""
+    tb = traceback.extract_tb(exc.__traceback__)
+    where = f" ({Path(tb[-1].filename).name}:{tb[-1].lineno})" if tb else ""
+    return f"{type(exc).__name__}: {exc}{where}".replace("\n", " ")

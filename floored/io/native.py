@@ -224,7 +224,9 @@ def _map(value: Any, path: str) -> FloorMap:
                 jr.ring(v, jr.child(jr.child(p, "holes"), i))
                 for i, v in enumerate(jr.array(h.get("holes", []), jr.child(p, "holes")))
             ],
-            extra=jr.extra(h, ("id", "polygon", "walls", "holes")),
+            axis=_axis(h, p),
+            width=_positive(h, "width", p),
+            extra=jr.extra(h, ("id", "polygon", "walls", "holes", "axis", "width")),
         )
         for h, p in items("hallways")
     ]
@@ -271,6 +273,25 @@ def _map(value: Any, path: str) -> FloorMap:
         source=source,
         extra=jr.extra(d, ("walls", "hallways", "rooms", "landmarks", "corners", "source")),
     )
+
+
+def _axis(h: dict[str, Any], p: str) -> tuple[tuple[float, float], tuple[float, float]] | None:
+    if h.get("axis") is None:
+        return None
+    ap = jr.child(p, "axis")
+    items = jr.array(h["axis"], ap)
+    if len(items) != 2:
+        raise InputError("expected two end points", where=ap)
+    return jr.point(items[0], jr.child(ap, 0)), jr.point(items[1], jr.child(ap, 1))
+
+
+def _positive(d: dict[str, Any], key: str, p: str) -> float | None:
+    if d.get(key) is None:
+        return None
+    value = jr.number(d[key], jr.child(p, key))
+    if value <= 0:
+        raise InputError("must be > 0", where=jr.child(p, key))
+    return value
 
 
 def _map_room(r: dict[str, Any], p: str) -> Room:
@@ -434,6 +455,10 @@ def _hallway_out(h: Hallway) -> dict[str, Any]:
     out: dict[str, Any] = {"id": h.id, "polygon": _ring_out(h.polygon), "walls": list(h.walls)}
     if h.holes:
         out["holes"] = [_ring_out(hole) for hole in h.holes]
+    if h.axis is not None:
+        out["axis"] = [list(h.axis[0]), list(h.axis[1])]
+    if h.width is not None:
+        out["width"] = h.width
     return {**out, **h.extra}
 
 

@@ -64,7 +64,16 @@ class Hallway:
     polygon: np.ndarray  # (N, 2) exterior ring, not closed
     walls: list[str] = field(default_factory=list)
     holes: list[np.ndarray] = field(default_factory=list)  # interior rings (a loop corridor)
+    axis: tuple[tuple[float, float], tuple[float, float]] | None = None
+    """Centreline end points of a straight hallway fitted by the cues (None for areas
+    that come from traces alone, as in the uncorrected map)."""
+    width: float | None = None
     extra: Extra = field(default_factory=dict)
+
+    @property
+    def straight(self) -> bool:
+        """Whether this is a fitted straight hallway with an axis and a width."""
+        return self.axis is not None and self.width is not None
 
 
 @dataclass

@@ -80,6 +80,8 @@ def test_map_section_round_trips(doc_dict):
                 "id": "H1",
                 "polygon": [[0, 0], [4, 0], [4, 4], [0, 4]],
                 "holes": [[[1, 1], [2, 1], [2, 2], [1, 2]]],
+                "axis": [[0, 2], [4, 2]],
+                "width": 4.0,
                 "walls": ["W1"],
             }
         ],
@@ -108,6 +110,8 @@ def test_map_section_round_trips(doc_dict):
     out = json.loads(dumps_document(parse_document(doc_dict)))
     assert out["map"]["rooms"][0]["circle"] == {"center": [0.0, 0.0], "radius": 1.0}
     assert out["map"]["hallways"][0]["holes"] == [[[1, 1], [2, 1], [2, 2], [1, 2]]]
+    assert out["map"]["hallways"][0]["axis"] == [[0.0, 2.0], [4.0, 2.0]]
+    assert out["map"]["hallways"][0]["width"] == 4.0
     assert out["map"]["corners"][0]["status"] == "accepted"
     assert out["map"]["review"] == {"rejected": ["walls:merge:L1"]}
     assert out["map"]["source"] == "optimized"

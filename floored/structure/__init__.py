@@ -1,0 +1,1 @@
+"""Geometry of building structure used by the cues: lines, clusters, votes, shapes. No Qt."""

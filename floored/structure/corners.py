@@ -1,0 +1,209 @@
+"""Right-angle corners (paper section IV-B): where straight hallways meet, and squaring
+them onto the axes of the longest hallway (Manhattan world).
+
+Corners are measured between the arms of two hallways that meet: from the crossing of
+their centrelines towards each hallway's far end, so a 93-degree turn reads 93, not 87.
+
+Squaring (the paper's "rotates hallways around corner intersecting points ... gradually")
+walks the hallway graph breadth-first from the longest hallway. Across every accepted
+corner the child hallway is turned about the corner point onto the nearest axis of the
+longest hallway, and everything beyond it turns with it: the hallways further down the
+tree and the landmarks, walls and rooms attached to them, since the heading error of a
+turn rotates all that was walked after it. Squaring always starts again from the
+longest hallway over all accepted corners, so the result does not depend on the order
+in which a person accepts them.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+
+import numpy as np
+
+from floored.model import FloorMap, Hallway
+from floored.structure.lines import Line, along, angle_diff_pi, direction, offsets
+
+
+@dataclass
+class CornerFit:
+    """Two hallways meeting at ``point`` with ``angle_deg`` between their arms."""
+
+    a: str
+    b: str
+    point: np.ndarray
+    angle_deg: float
+
+    @property
+    def key_ids(self) -> tuple[str, str]:
+        """The hallway ids, sorted."""
+        return tuple(sorted((self.a, self.b)))  # type: ignore[return-value]
+
+
+def hallway_line(h: Hallway) -> tuple[Line, float, float]:
+    """A straight hallway's centreline and its extent along it."""
+    assert h.axis is not None
+    p0, p1 = np.asarray(h.axis[0]), np.asarray(h.axis[1])
+    v = p1 - p0
+    phi = float(np.mod(np.arctan2(v[1], v[0]), np.pi))
+    s0, s1 = sorted((float(along(*p0, phi)), float(along(*p1, phi))))
+    return Line(phi, float(offsets(p0[0], p0[1], phi))), s0, s1
+
+
+def find_corners(plan: FloorMap, reach: float = 3.0, min_angle_deg: float = 20.0) -> list[CornerFit]:
+    """Every pair of straight hallways whose centrelines cross within ``reach`` of both."""
+    straight = [h for h in plan.hallways if h.straight]
+    found = []
+    for i, a in enumerate(straight):
+        la, a0, a1 = hallway_line(a)
+        for b in straight[i + 1:]:
+            lb, b0, b1 = hallway_line(b)
+            if abs(angle_diff_pi(la.phi, lb.phi)) < np.radians(min_angle_deg):
+                continue
+            x = la.intersect(lb)
+            if x is None:
+                continue
+            sa, sb = float(along(*x, la.phi)), float(along(*x, lb.phi))
+            ra = reach + (b.width or 0) / 2
+            rb = reach + (a.width or 0) / 2
+            if not (a0 - ra <= sa <= a1 + ra and b0 - rb <= sb <= b1 + rb):
+                continue
+            arm_a = direction(la.phi) * (1 if a1 - sa >= sa - a0 else -1)
+            arm_b = direction(lb.phi) * (1 if b1 - sb >= sb - b0 else -1)
+            angle = float(np.degrees(np.arccos(np.clip(arm_a @ arm_b, -1, 1))))
+            found.append(CornerFit(a.id, b.id, np.asarray(x), angle))
+    return found
+
+
+def _rotate_points(xy: np.ndarray, centre: np.ndarray, angle: float) -> np.ndarray:
+    c, s = np.cos(angle), np.sin(angle)
+    r = np.array([[c, -s], [s, c]])
+    return (np.asarray(xy, dtype=np.float64) - centre) @ r.T + centre
+
+
+def attachments(plan: FloorMap) -> dict[str, str]:
+    """Which hallway each landmark, wall and room belongs to (by walls, doors, or the
+    nearest straight hallway): what moves when a hallway turns."""
+    straight = [h for h in plan.hallways if h.straight]
+    owner: dict[str, str] = {}
+    for h in straight:
+        for wid in h.walls:
+            owner[f"wall:{wid}"] = h.id
+    walls = {w.id: w for w in plan.walls}
+    for h in straight:
+        for wid in h.walls:
+            for lid in walls[wid].landmarks if wid in walls else []:
+                owner[f"landmark:{lid}"] = h.id
+
+    def nearest(xy: np.ndarray) -> str | None:
+        best, best_d = None, np.inf
+        for h in straight:
+            line, s0, s1 = hallway_line(h)
+            s = float(np.clip(along(*xy, line.phi), s0, s1))
+            d = float(np.hypot(*(line.point(s) - xy)))
+            if d < best_d:
+                best, best_d = h.id, d
+        return best
+
+    for e in plan.landmarks:
+        key = f"landmark:{e.id}"
+        if key not in owner and (h := nearest(np.array([e.x, e.y]))):
+            owner[key] = h
+    for w in plan.walls:
+        key = f"wall:{w.id}"
+        if key not in owner and (h := nearest(0.5 * (np.array(w.a) + np.array(w.b)))):
+            owner[key] = h
+    for r in plan.rooms:
+        door = owner.get(f"landmark:{r.door}") if r.door else None
+        owner[f"room:{r.id}"] = door or nearest(r.polygon.mean(axis=0)) or ""
+    return owner
+
+
+def rotate_group(plan: FloorMap, hallway_ids: set[str], centre: np.ndarray, angle: float,
+                 owner: dict[str, str]) -> None:
+    """Turn hallways and everything attached to them about ``centre`` by ``angle``."""
+    for h in plan.hallways:
+        if h.id in hallway_ids:
+            h.polygon = _rotate_points(h.polygon, centre, angle)
+            h.holes = [_rotate_points(r, centre, angle) for r in h.holes]
+            if h.axis is not None:
+                a, b = _rotate_points(np.array(h.axis), centre, angle)
+                h.axis = ((float(a[0]), float(a[1])), (float(b[0]), float(b[1])))
+    for e in plan.landmarks:
+        if owner.get(f"landmark:{e.id}") in hallway_ids:
+            e.x, e.y = (float(v) for v in _rotate_points(np.array([e.x, e.y]), centre, angle))
+            e.phi = float(np.mod(e.phi + angle, np.pi))
+    for w in plan.walls:
+        if owner.get(f"wall:{w.id}") in hallway_ids:
+            a, b = _rotate_points(np.array([w.a, w.b]), centre, angle)
+            w.a, w.b = (float(a[0]), float(a[1])), (float(b[0]), float(b[1]))
+    for r in plan.rooms:
+        if owner.get(f"room:{r.id}") in hallway_ids:
+            r.polygon = _rotate_points(r.polygon, centre, angle)
+            if r.circle is not None:
+                r.circle.cx, r.circle.cy = (float(v) for v in _rotate_points(
+                    np.array([r.circle.cx, r.circle.cy]), centre, angle))
+    for c in plan.corners:
+        if set(c.hallways) <= hallway_ids:
+            c.x, c.y = (float(v) for v in _rotate_points(np.array([c.x, c.y]), centre, angle))
+
+
+def reference_hallway(plan: FloorMap) -> Hallway | None:
+    """The longest straight hallway: its orientation is the building's axis."""
+    straight = [h for h in plan.hallways if h.straight]
+    if not straight:
+        return None
+    return max(straight, key=lambda h: np.hypot(*np.subtract(h.axis[1], h.axis[0])))
+
+
+def square_accepted(plan: FloorMap, reach: float = 3.0) -> None:
+    """Turn hallways across every accepted corner onto the reference axes (see module)."""
+    ref = reference_hallway(plan)
+    if ref is None:
+        return
+    ref_phi = hallway_line(ref)[0].phi
+    accepted = {tuple(sorted(c.hallways)) for c in plan.corners
+                if c.status == "accepted" and len(c.hallways) == 2}
+    # The tree: breadth first over all meeting hallways (any angle), from the reference.
+    adjacency: dict[str, list[str]] = {}
+    for c in find_corners(plan, reach):
+        adjacency.setdefault(c.a, []).append(c.b)
+        adjacency.setdefault(c.b, []).append(c.a)
+    parent: dict[str, str] = {}
+    order = [ref.id]
+    queue = deque([ref.id])
+    while queue:
+        node = queue.popleft()
+        for nxt in sorted(adjacency.get(node, [])):
+            if nxt not in parent and nxt != ref.id:
+                parent[nxt] = node
+                order.append(nxt)
+                queue.append(nxt)
+    children: dict[str, list[str]] = {}
+    for child, par in parent.items():
+        children.setdefault(par, []).append(child)
+
+    def subtree(root: str) -> set[str]:
+        out, stack = set(), [root]
+        while stack:
+            n = stack.pop()
+            out.add(n)
+            stack.extend(children.get(n, []))
+        return out
+
+    owner = attachments(plan)
+    for child in order[1:]:
+        if tuple(sorted((child, parent[child]))) not in accepted:
+            continue
+        by_id = {h.id: h for h in plan.hallways}
+        line_c, _, _ = hallway_line(by_id[child])
+        line_p, _, _ = hallway_line(by_id[parent[child]])
+        x = line_c.intersect(line_p)
+        if x is None:
+            continue
+        # The nearest of the reference's two axes.
+        delta = float(angle_diff_pi(ref_phi, line_c.phi))
+        delta = float(angle_diff_pi(ref_phi + np.pi / 2, line_c.phi)) if abs(delta) > np.pi / 4 \
+            else delta
+        if abs(delta) > 1e-12:
+            rotate_group(plan, subtree(child), x, delta, owner)

@@ -1,0 +1,98 @@
+"""Room arrangement (paper section IV-C-3): a reshaped room placed at its door.
+
+A room trace starts at the room's door (FORMAT.md), so the trace's first point is the
+door's place on the room's outline. The fitted outline is first grown by
+``inset``: people walk a few decimetres inside the walls, so a trace's outline is
+smaller than its room (the paper notes the false negatives this causes; growing it back
+is a choice beyond the paper, 0 turns it off). The outline is then turned and moved so that
+its door point lies on the door landmark's current estimate (see :func:`place_room`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from shapely import affinity
+from shapely.geometry import Point, Polygon
+from shapely.geometry.base import BaseGeometry
+
+from floored.geometry import exterior_ring, polygon_parts
+from floored.model import Circle, Room
+from floored.structure.shapes import ShapeFit
+
+
+@dataclass
+class Placement:
+    """A room outline placed at its door."""
+
+    room: Room
+    rotation_deg: float
+    overlap_m2: float
+
+
+def grown_outline(fit: ShapeFit, inset: float) -> Polygon:
+    """The fitted outline grown by ``inset`` metres (mitred, so corners stay square)."""
+    if fit.shape == "circle" and fit.center is not None and fit.radius is not None:
+        return Point(fit.center).buffer(fit.radius + inset, quad_segs=18)
+    poly = Polygon(fit.ring)
+    if not poly.is_valid:
+        poly = poly.buffer(0)
+    if inset > 0:
+        poly = poly.buffer(inset, join_style="mitre", mitre_limit=3.0)
+    parts = polygon_parts(poly)  # a self-crossing turning-point polygon may fall apart
+    return parts[0] if parts else Point(fit.ring.mean(axis=0)).buffer(0.5)
+
+
+def place_room(room_id: str, door_id: str | None, fit: ShapeFit, door_point: np.ndarray,
+               door_xy: np.ndarray, door_turn: float, door_phi: float,
+               hallways: BaseGeometry, rooms: BaseGeometry, inset: float) -> Placement:
+    """Move and turn a fitted room onto its door.
+
+    ``door_turn`` is how far the cues before turned the door's wall (its corrected
+    orientation minus the orientation of its best sample, in which frame the trace was
+    walked): the room turns with its wall, about the door. A rectangle or polygon is
+    then squared to the wall: turned by the least angle that makes its main axes (those
+    of its minimum-area rectangle) parallel or perpendicular to the door's wall. That
+    stands unless it puts more than 5% of the room into a hallway; then, of it and the
+    three quarter turns from it, the one with the least overlap with the hallways, then
+    with the other rooms, wins (the paper's rule), ties going to the smaller turn.
+    """
+    outline = grown_outline(fit, inset)
+    on_outline = outline.exterior.interpolate(outline.exterior.project(Point(door_point)))
+    anchor = np.array([on_outline.x, on_outline.y])
+    base = door_turn
+    if fit.shape != "circle":
+        axis = np.radians(fit.angle_deg) if fit.shape == "rectangle" else _main_axis(outline)
+        quarter = np.pi / 2
+        base += float(np.mod(door_phi - (axis + door_turn) + quarter / 2, quarter) - quarter / 2)
+    turns = [base] if fit.shape == "circle" else [base + k * np.pi / 2 for k in range(4)]
+    candidates = []
+    for angle in turns:
+        moved = affinity.translate(
+            affinity.rotate(outline, angle, origin=(anchor[0], anchor[1]), use_radians=True),
+            door_xy[0] - anchor[0], door_xy[1] - anchor[1])
+        in_hall = moved.intersection(hallways).area if not hallways.is_empty else 0.0
+        in_rooms = moved.intersection(rooms).area if not rooms.is_empty else 0.0
+        candidates.append((round(in_hall, 3), round(in_rooms, 3),
+                           abs(float(np.angle(np.exp(1j * (angle - base))))), angle, moved))
+    # The walked orientation stands unless it puts the room into a hallway.
+    first = candidates[0]
+    if first[0] <= 0.05 * first[4].area:
+        in_hall, _, _, angle, moved = first
+    else:
+        in_hall, _, _, angle, moved = min(candidates, key=lambda c: c[:3])
+    circle = None
+    if fit.shape == "circle" and fit.radius is not None:
+        c = moved.centroid
+        circle = Circle(float(c.x), float(c.y), float(fit.radius + inset))
+    room = Room(id=room_id, polygon=exterior_ring(moved), shape=fit.shape, door=door_id,
+                circle=circle)
+    return Placement(room=room, rotation_deg=float(np.degrees(angle)), overlap_m2=in_hall)
+
+
+def _main_axis(poly: Polygon) -> float:
+    """Orientation of the first edge of a polygon's minimum-area rotated rectangle."""
+    ring = np.asarray(poly.minimum_rotated_rectangle.exterior.coords)
+    edge = ring[1] - ring[0]
+    return float(np.arctan2(edge[1], edge[0]))

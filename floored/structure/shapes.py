@@ -1,0 +1,135 @@
+"""Room shapes from room traces (paper section IV-C-1 and 2), with OpenCV and shapely.
+
+- Rectangle: OpenCV's minimum-area rotated rectangle; r_rec = trace area / rectangle
+  area; a rectangle when r_rec > threshold (0.9).
+- Circle: OpenCV's smallest enclosing circle (Welzl); r_cir likewise.
+- Polygon: the floor(4 / r_rec) strongest turning points of the walk (at least 3),
+  joined in walk order; see :func:`turning_point_polygon` for what "strongest" means.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+import shapely
+from shapely.geometry import Polygon
+
+from floored.geometry import circle_ring
+
+
+@dataclass
+class ShapeFit:
+    """A fitted room outline and the evidence for it."""
+
+    shape: str  # "rectangle", "circle" or "polygon"
+    ring: np.ndarray  # (N, 2), not closed
+    r_rec: float
+    r_cir: float
+    center: tuple[float, float] | None = None
+    radius: float | None = None
+    angle_deg: float = 0.0  # the rectangle's orientation (its first edge), degrees
+
+
+def trace_polygon(points: np.ndarray) -> Polygon:
+    """The area a closed room walk encloses (self-crossings resolved, largest part)."""
+    poly = Polygon(points)
+    if not poly.is_valid:
+        poly = shapely.make_valid(poly)
+        parts = [g for g in getattr(poly, "geoms", [poly]) if isinstance(g, Polygon)]
+        poly = max(parts, key=lambda p: p.area) if parts else Polygon()
+    return poly
+
+
+def min_area_rect(points: np.ndarray) -> tuple[np.ndarray, float]:
+    """The minimum-area rotated rectangle around points: corners (4, 2) and area."""
+    rect = cv2.minAreaRect(np.asarray(points, dtype=np.float32))
+    (w, h) = rect[1]
+    corners = cv2.boxPoints(rect).astype(np.float64)
+    return corners, float(w * h)
+
+
+def fit_room_shape(points: np.ndarray, threshold: float = 0.9, *, step: float = 0.25,
+                                      circle_vertices: int = 72) -> ShapeFit:
+    """Classify and reshape one room walk."""
+    pts = np.asarray(points, dtype=np.float64)
+    area = trace_polygon(pts).area
+    corners, rect_area = min_area_rect(pts)
+    r_rec = area / rect_area if rect_area > 0 else 0.0
+    (cx, cy), radius = cv2.minEnclosingCircle(np.asarray(pts, dtype=np.float32))
+    cx, cy, radius = float(cx), float(cy), float(radius)
+    r_cir = area / (math.pi * radius**2) if radius > 0 else 0.0
+    edge = corners[1] - corners[0]
+    angle = math.degrees(math.atan2(edge[1], edge[0]))
+    if r_rec > threshold:
+        return ShapeFit("rectangle", corners, r_rec, r_cir, angle_deg=angle)
+    if r_cir > threshold:
+        return ShapeFit("circle", circle_ring(cx, cy, radius, circle_vertices), r_rec, r_cir,
+                        center=(cx, cy), radius=radius)
+    k = max(3, math.floor(4 / r_rec)) if r_rec > 0 else 3
+    ring = turning_point_polygon(pts, k, step=step)
+    return ShapeFit("polygon", ring, r_rec, r_cir)
+
+
+def resample_closed(points: np.ndarray, step: float) -> np.ndarray:
+    """A closed walk resampled every ``step`` metres along its length."""
+    closed = np.vstack([points, points[:1]])
+    seg = np.hypot(*np.diff(closed, axis=0).T)
+    s = np.concatenate([[0.0], np.cumsum(seg)])
+    n = max(8, int(s[-1] / step))
+    t = np.linspace(0.0, s[-1], n, endpoint=False)
+    return np.column_stack([np.interp(t, s, closed[:, 0]), np.interp(t, s, closed[:, 1])])
+
+
+def turning_point_polygon(points: np.ndarray, k: int, *, step: float = 0.25) -> np.ndarray:
+    """The ``k`` strongest turning points of a closed walk, joined in walk order, each
+    edge then refitted to the walk between its two turning points.
+
+    Where the paper is vague ("peaks of the derivative of the walking orientation"), a
+    turn's strength is how much area it encloses with its neighbours: the walk is
+    thinned Visvalingam-Whyatt fashion, always dropping the point whose triangle with
+    its two neighbours is smallest, until ``k`` remain. A turn of the walk's direction
+    scores by its angle and by the length of the walked stretches it joins, so the
+    corners of a room win over sharp but short wiggles round furniture or at the door,
+    which a purely local derivative ranks highest. Then each corner is moved to where
+    the total-least-squares lines of the stretches of walk on either side cross, so edges
+    run straight along the walked walls.
+    """
+    p = resample_closed(points, step)
+    keep = list(range(len(p)))
+    while len(keep) > max(k, 3):
+        q = p[keep]
+        prev, nxt = np.roll(q, 1, axis=0), np.roll(q, -1, axis=0)
+        area = 0.5 * np.abs((prev[:, 0] - q[:, 0]) * (nxt[:, 1] - q[:, 1])
+                            - (nxt[:, 0] - q[:, 0]) * (prev[:, 1] - q[:, 1]))
+        del keep[int(np.argmin(area))]
+    return _refit_corners(p, keep)
+
+
+def _refit_corners(p: np.ndarray, corners: list[int]) -> np.ndarray:
+    """Corners where the lines fitted to consecutive stretches of walk cross."""
+    n, k = len(p), len(corners)
+    if k < 3:
+        return p[corners]
+    lines = []
+    for a, b in zip(corners, corners[1:] + [corners[0] + n], strict=True):
+        idx = np.arange(a, b + 1) % n
+        inner = idx[len(idx) // 6: len(idx) - len(idx) // 6] if len(idx) > 6 else idx
+        seg = p[inner]
+        c = seg.mean(axis=0)
+        _, _, vt = np.linalg.svd(seg - c, full_matrices=False)
+        lines.append((c, vt[0]))
+    out = []
+    for i in range(k):
+        (c1, d1), (c2, d2) = lines[i - 1], lines[i]
+        m = np.array([d1, -d2]).T
+        if abs(np.linalg.det(m)) < 1e-6:
+            out.append(p[corners[i]])
+            continue
+        t = np.linalg.solve(m, c2 - c1)
+        x = c1 + t[0] * d1
+        # Keep a refitted corner near its turning point (no far-flung crossings).
+        out.append(x if np.hypot(*(x - p[corners[i]])) < 3.0 else p[corners[i]])
+    return np.array(out)

@@ -1,0 +1,60 @@
+"""Commands and history: undo is exact, redo repeats, rejections are remembered."""
+
+from __future__ import annotations
+
+from floored.commands import History, MacroCommand, MapCommand, RejectCommand, rejected_keys
+from floored.io.native import dumps_document, parse_document
+
+
+def test_undo_returns_to_the_exact_bytes_and_redo_repeats(doc_dict):
+    doc = parse_document(doc_dict)
+    original = dumps_document(doc)
+    history = History(doc)
+
+    def drop_first_room(plan):
+        plan.rooms.pop(0)
+
+    history.push(MapCommand("delete room", drop_first_room))
+    assert doc.map is not None and doc.map.rooms == []
+    after = dumps_document(doc)
+    history.push(RejectCommand("rooms:shape:R1"))
+    assert rejected_keys(doc) == {"rooms:shape:R1"}
+    history.undo()
+    history.undo()
+    assert dumps_document(doc) == original
+    assert history.undo() is None
+    history.redo()
+    assert dumps_document(doc) == after
+    history.redo()
+    assert rejected_keys(doc) == {"rooms:shape:R1"}
+    assert history.redo() is None
+
+
+def test_macro_undoes_in_reverse_order(doc_dict):
+    doc = parse_document(doc_dict)
+    original = dumps_document(doc)
+    history = History(doc)
+    steps = [MapCommand("a", lambda p: p.rooms.clear()),
+             MapCommand("b", lambda p: p.walls.clear()),
+             RejectCommand("k")]
+    history.push(MacroCommand("all", steps))
+    assert doc.map.rooms == [] and doc.map.walls == []
+    history.undo()
+    assert dumps_document(doc) == original
+
+
+def test_rejections_survive_save_and_load(doc_dict):
+    doc = parse_document(doc_dict)
+    RejectCommand("walls:wall:L1,L2").do(doc)
+    again = parse_document(__import__("json").loads(dumps_document(doc)))
+    assert rejected_keys(again) == {"walls:wall:L1,L2"}
+
+
+def test_listener_hears_every_change(doc_dict):
+    doc = parse_document(doc_dict)
+    calls = []
+    history = History(doc, listener=lambda: calls.append(1))
+    history.push(RejectCommand("k"))
+    history.undo()
+    history.redo()
+    assert len(calls) == 3
