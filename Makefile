@@ -22,7 +22,11 @@ test: $(STAMP)
 	QT_QPA_PLATFORM=offscreen $(VENV)/bin/python -m pytest
 
 demo: $(STAMP)
-	mkdir -p out && $(VENV)/bin/floored simulate --building lab --seed 1 -o out/lab.floored.json && $(VENV)/bin/floored evaluate out/lab.floored.json
+	mkdir -p out
+	$(VENV)/bin/floored simulate --building lab --seed 1 -o out/lab.floored.json
+	$(VENV)/bin/floored optimize out/lab.floored.json -o out/lab-optimized.floored.json
+	$(VENV)/bin/floored evaluate out/lab-optimized.floored.json --plot out/lab-errors.png
+	$(VENV)/bin/floored export out/lab-optimized.floored.json --to geojson -o out/lab.geojson
 
 gui: $(STAMP)
 	$(VENV)/bin/floored gui

@@ -11,10 +11,12 @@ from __future__ import annotations
 
 import argparse
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
+from floored.cli import _parse_sets
 from floored.evaluate import Evaluation, evaluate_map
 from floored.io.native import parse_document
 from floored.mapping import build_uncorrected_map
@@ -56,44 +58,63 @@ class Run:
     seconds: float
 
 
-def one_run(building: str, seed: int, particles: int, registry: Registry) -> Run:
+def one_run(
+    building: str, seed: int, particles: int, registry: Registry, params: dict[str, dict[str, str]]
+) -> Run:
     doc = parse_document(simulate(BUILDINGS[building](), seed=seed, n_particles=particles))
     before = evaluate_map(build_uncorrected_map(doc), doc.truth)
     after, seconds = None, 0.0
     if registry.loaded():
         start = time.perf_counter()
-        optimize(doc, registry)
+        optimize(doc, registry, params=params)
         seconds = time.perf_counter() - start
         after = evaluate_map(doc.map, doc.truth)
     return Run(building, seed, before, after, seconds)
 
 
+COLUMNS: list[tuple[str, Callable[[Evaluation], float], int]] = [
+    ("loc p90 m", lambda ev: ev.location_error_m.p90, 2),
+    ("loc p90 m, aligned", lambda ev: ev.location_error_aligned_m.p90, 2),
+    ("loc max m", lambda ev: ev.location_error_m.max, 2),
+    ("orient p90 deg", lambda ev: ev.orientation_error_deg.p90, 2),
+    ("hall P", lambda ev: 100 * ev.hallway.precision, 1),
+    ("hall R", lambda ev: 100 * ev.hallway.recall, 1),
+    ("hall F", lambda ev: 100 * ev.hallway.f_score, 1),
+    ("hall F, aligned", lambda ev: 100 * ev.hallway_aligned.f_score, 1),
+    ("map P", lambda ev: 100 * ev.whole_map.precision, 1),
+    ("map R", lambda ev: 100 * ev.whole_map.recall, 1),
+    ("map F", lambda ev: 100 * ev.whole_map.f_score, 1),
+    ("room IoU", lambda ev: float(np.mean(list(ev.room_iou.values()) or [0])), 3),
+    ("shape ok %", lambda ev: 100 * ev.room_shape_accuracy, 0),
+]
+HEADER = "| building | map | " + " | ".join(c[0] for c in COLUMNS) + " |"
+RULE = "|" + "---|" * (len(COLUMNS) + 2)
+
+
 def _row(ev: Evaluation) -> list[float]:
-    return [
-        ev.location_error_m.p90,
-        ev.location_error_m.max,
-        ev.orientation_error_deg.p90,
-        100 * ev.hallway.precision,
-        100 * ev.hallway.recall,
-        100 * ev.hallway.f_score,
-        100 * ev.whole_map.precision,
-        100 * ev.whole_map.recall,
-        100 * ev.whole_map.f_score,
-        float(np.mean(list(ev.room_iou.values()) or [0])),
-        100 * ev.room_shape_accuracy,
-    ]
-
-
-HEADER = (
-    "| building | map | loc p90 m | loc max m | orient p90 deg | hall P | hall R | "
-    "hall F | map P | map R | map F | room IoU | shape ok % |"
-)
-RULE = "|" + "---|" * 13
+    return [fn(ev) for _, fn, _ in COLUMNS]
 
 
 def _fmt(values: list[float]) -> str:
-    digits = [2, 2, 2, 1, 1, 1, 1, 1, 1, 3, 0]
-    return " | ".join(f"{v:.{d}f}" for v, d in zip(values, digits, strict=True))
+    return " | ".join(f"{v:.{c[2]}f}" for v, c in zip(values, COLUMNS, strict=True))
+
+
+def _paper_row(paper: dict) -> str:
+    """The paper's figures in the same columns (blank where it has none)."""
+    cells = {
+        "loc p90 m": paper["loc90"],
+        "hall P": paper["hall"][0],
+        "hall R": paper["hall"][1],
+        "hall F": paper["hall"][2],
+        "map P": paper["map"][0],
+        "map R": paper["map"][1],
+        "map F": paper["map"][2],
+    }
+    out = []
+    for name, _, digits in COLUMNS:
+        v = cells.get(name, "")
+        out.append(f"{v:.{digits}f}" if isinstance(v, float) else str(v))
+    return " | ".join(out)
 
 
 def main() -> None:
@@ -101,30 +122,33 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--particles", type=int, default=500)
     parser.add_argument("--buildings", default="office,lab")
+    parser.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="CUE.PARAM=VALUE",
+        help="a cue parameter, as for floored optimize (repeatable)",
+    )
     args = parser.parse_args()
     registry = Registry.discover()
     cues = ", ".join(f"{r.id} {r.version}" for r in registry.loaded()) or "none"
+    params = _parse_sets(args.set)
     runs = [
-        one_run(b, s, args.particles, registry)
+        one_run(b, s, args.particles, registry, params)
         for b in args.buildings.split(",")
         for s in range(1, args.seeds + 1)
     ]
-
+    settings = " ".join(args.set) or "defaults"
     print(
-        f"## Accuracy: mean over seeds 1-{args.seeds}, {args.particles} particles (cues: {cues})\n"
+        f"## Accuracy: mean over seeds 1-{args.seeds}, {args.particles} particles "
+        f"(cues: {cues}; settings: {settings})\n"
     )
     print(HEADER)
     print(RULE)
     for building in args.buildings.split(","):
         mine = [r for r in runs if r.building == building]
         for stage in ("input", "optimized"):
-            paper = PAPER[(building, stage)]
-            p_h, p_m = paper["hall"], paper["map"]
-            print(
-                f"| {building} | paper {stage} | {paper['loc90']} | | | {p_h[0]:.1f} | "
-                f"{p_h[1]:.1f} | {p_h[2]:.1f} | {p_m[0]:.1f} | {p_m[1]:.1f} | "
-                f"{p_m[2]:.1f} | | |"
-            )
+            print(f"| {building} | paper {stage} | {_paper_row(PAPER[(building, stage)])} |")
             evs = [r.input if stage == "input" else r.optimized for r in mine]
             if all(ev is not None for ev in evs):
                 mean = np.mean([_row(ev) for ev in evs], axis=0)  # type: ignore[arg-type]

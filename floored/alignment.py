@@ -16,7 +16,7 @@ import numpy as np
 from shapely import affinity
 from shapely.geometry.base import BaseGeometry
 
-from floored.geometry import polygon_parts
+from floored.geometry import intersection_area, polygon_parts
 
 RESOLUTION = 0.1
 MAX_ROTATION_DEG = 6.0
@@ -86,7 +86,7 @@ def _overlap(
 ) -> float:
     """Exact overlap area of ``built`` turned and moved by ``pose`` with ``truth``."""
     moved = affinity.translate(affinity.rotate(built, pose[0], origin=(cx, cy)), pose[1], pose[2])
-    return float(moved.intersection(truth).area)
+    return intersection_area(moved, truth)
 
 
 def _refine(

@@ -85,15 +85,22 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     truth = require_truth(doc, truth_doc, args.doc)
     floor_map = current_map(doc)
     result = evaluate_map(floor_map, truth)
+    before = None
+    if floor_map.source != "uncorrected" and (args.plot or not args.json):
+        before = evaluate_map(build_uncorrected_map(doc), truth)
     if args.plot:
         from floored.plots import plot_error_cdfs
 
         curves = {floor_map.source: result}
-        if floor_map.source != "uncorrected":
-            curves = {"uncorrected": evaluate_map(build_uncorrected_map(doc), truth), **curves}
+        if before is not None:
+            curves = {"uncorrected": before, **curves}
         plot_error_cdfs(curves, args.plot, title=doc.name or Path(args.doc).name)
     if args.json:
         print(json.dumps(result.to_dict(), indent=2))
+    elif before is not None:
+        from floored.report import format_comparison
+
+        print(format_comparison(before, result, title=f"{doc.name or args.doc}: before and after"))
     else:
         print(format_evaluation(result, title=f"{doc.name or args.doc} ({floor_map.source} map)"))
     return EXIT_OK
@@ -156,8 +163,9 @@ def cmd_optimize(args: argparse.Namespace) -> int:
         cue_ids = [c.strip() for c in args.cues.split(",") if c.strip()]
         unknown = [c for c in cue_ids if c not in loaded]
         if unknown:
-            raise InputError(f"--cues: unknown cue {unknown[0]!r} (loaded: "
-                             f"{', '.join(loaded) or 'none'})")
+            raise InputError(
+                f"--cues: unknown cue {unknown[0]!r} (loaded: {', '.join(loaded) or 'none'})"
+            )
     sets = _parse_sets(args.set or [])
     for cue_id, values in sets.items():
         if cue_id not in loaded:
@@ -186,12 +194,24 @@ def cmd_plugins(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_gui(args: argparse.Namespace) -> int:
+    """Open the editor on DOC, or on the bundled sample floor."""
+    from floored.io.native import load_document
+
+    doc = load_document(args.doc) if args.doc else None  # a bad file: one line, exit 2
+    registry = _registry(args) if getattr(args, "plugins", None) else None
+    from floored.app import run_gui
+
+    return run_gui(doc, args.doc, registry=registry)
+
+
 COMMANDS: dict[str, Callable[[argparse.Namespace], int]] = {
     "simulate": cmd_simulate,
     "evaluate": cmd_evaluate,
     "export": cmd_export,
     "optimize": cmd_optimize,
     "plugins": cmd_plugins,
+    "gui": cmd_gui,
 }
 
 
@@ -303,6 +323,17 @@ def build_parser() -> argparse.ArgumentParser:
         "--resolution", type=float, default=0.05, help="png: metres per pixel (default 0.05)"
     )
     p.add_argument("--margin", type=float, default=2.0, help="png/svg: metres (default 2)")
+
+    p = sub.add_parser(
+        "gui",
+        help="open the editor (the default command)",
+        description="Open the floor plan editor on DOC (default: the bundled sample lab): "
+        "run cues, review their proposals, edit, undo, save and export.",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog=_examples("floored gui lab.floored.json", "floored"),
+    )
+    p.add_argument("doc", metavar="DOC", nargs="?", help="a document (default: the sample)")
+    p.add_argument("--plugins", action="append", metavar="DIR", help=plugin_help)
     return parser
 
 
@@ -311,9 +342,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
-        if args.command is None:
-            parser.print_help()
-            return EXIT_OK
+        if args.command is None:  # plain `floored`: the editor on the bundled sample
+            return cmd_gui(argparse.Namespace(doc=None, plugins=None))
         return COMMANDS[args.command](args)
     except _UsageError as exc:
         print(exc, file=sys.stderr)

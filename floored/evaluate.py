@@ -1,8 +1,13 @@
 """The paper's metrics (section V): how close a floor plan is to the ground truth.
 
 - Landmark location and orientation errors of the plan's landmark estimates
-  (p50, p90, max), in the document's own frame, as in the paper's Fig. 6.
-- Hallway precision, recall and F-score of area (eq. 3), in the document's frame.
+  (p50, p90, max), in the document's own frame, as in the paper's Fig. 6; location
+  errors also after the whole map's alignment (below), which takes out where the floor
+  as a whole sits, which no structure cue can know.
+- Hallway precision, recall and F-score of area (eq. 3), in the document's frame, and
+  also after the whole map's alignment (below): the paper calls Table I a *shape*
+  evaluation, and a shape does not change when the whole floor is shifted, but it does
+  not say whether it aligned; both are reported.
 - Whole-map (hallways and rooms) P/R/F after the rigid alignment, rotation and
   translation, that maximises the overlap with the truth (the paper's Table II).
 - Per-room IoU (document frame) and the share of rooms whose shape label is right.
@@ -19,6 +24,7 @@ from shapely.geometry.base import BaseGeometry
 from floored.alignment import best_rigid_alignment
 from floored.errors import InputError
 from floored.geometry import (
+    intersection_area,
     map_area,
     map_hallway_area,
     ring_polygon,
@@ -62,7 +68,7 @@ class AreaScore:
     @classmethod
     def of(cls, built: BaseGeometry, truth: BaseGeometry) -> AreaScore:
         """Score ``built`` against ``truth``; zero where either is empty."""
-        overlap = built.intersection(truth).area if not built.is_empty else 0.0
+        overlap = intersection_area(built, truth) if not built.is_empty else 0.0
         p = overlap / built.area if built.area > 0 else 0.0
         r = overlap / truth.area if truth.area > 0 else 0.0
         f = 2 * p * r / (p + r) if p + r > 0 else 0.0
@@ -74,9 +80,11 @@ class Evaluation:
     """Every metric of one plan against one truth."""
 
     location_error_m: ErrorStats
+    location_error_aligned_m: ErrorStats
     orientation_error_deg: ErrorStats
     hallway: AreaScore
     whole_map: AreaScore
+    hallway_aligned: AreaScore
     alignment: dict[str, float]
     room_iou: dict[str, float] = field(default_factory=dict)
     room_shape_accuracy: float = float("nan")
@@ -122,11 +130,12 @@ def evaluate_map(floor_map: FloorMap, truth: Truth, doc: Document | None = None)
     built_hall, true_hall = map_hallway_area(floor_map), truth_hallway_area(truth)
     built_all, true_all = map_area(floor_map), truth_area(truth)
     align = best_rigid_alignment(built_all, true_all)
-    aligned = affinity.translate(
-        affinity.rotate(built_all, align["rotation_deg"], origin=(align["cx"], align["cy"])),
-        align["dx"],
-        align["dy"],
-    )
+
+    def moved(geom: BaseGeometry) -> BaseGeometry:
+        turned = affinity.rotate(geom, align["rotation_deg"], origin=(align["cx"], align["cy"]))
+        return affinity.translate(turned, align["dx"], align["dy"])
+
+    aligned = moved(built_all)
 
     rooms = {r.id: r for r in floor_map.rooms}
     iou: dict[str, float] = {}
@@ -138,13 +147,15 @@ def evaluate_map(floor_map: FloorMap, truth: Truth, doc: Document | None = None)
             continue
         a, b = room_polygon(r), ring_polygon(tr.polygon)
         u = a.union(b).area
-        iou[tr.id] = a.intersection(b).area / u if u > 0 else 0.0
+        iou[tr.id] = intersection_area(a, b) / u if u > 0 else 0.0
         right += int(tr.shape is not None and r.shape == tr.shape)
     return Evaluation(
         location_error_m=ErrorStats.of(loc_a),
+        location_error_aligned_m=ErrorStats.of(_aligned_errors(floor_map, truth, moved)),
         orientation_error_deg=ErrorStats.of(ori_a),
         hallway=AreaScore.of(built_hall, true_hall),
         whole_map=AreaScore.of(aligned, true_all),
+        hallway_aligned=AreaScore.of(moved(built_hall), true_hall),
         alignment=align,
         room_iou=iou,
         room_shape_accuracy=right / len(truth.rooms) if truth.rooms else float("nan"),
@@ -152,6 +163,20 @@ def evaluate_map(floor_map: FloorMap, truth: Truth, doc: Document | None = None)
         orientation_errors=ori,
         missing_landmarks=missing,
     )
+
+
+def _aligned_errors(floor_map: FloorMap, truth: Truth, moved) -> np.ndarray:  # noqa: ANN001
+    """Landmark location errors after the whole map's alignment."""
+    from shapely.geometry import MultiPoint
+
+    est = {e.id: (e.x, e.y) for e in floor_map.landmarks}
+    pairs = [(est[t.id], (t.x, t.y)) for t in truth.landmarks if t.id in est]
+    if not pairs:
+        return np.zeros(0)
+    pts = np.asarray(moved(MultiPoint([p for p, _ in pairs])).geoms)
+    moved_xy = np.array([[g.x, g.y] for g in pts])
+    true_xy = np.array([t for _, t in pairs])
+    return np.hypot(*(moved_xy - true_xy).T)
 
 
 def require_truth(doc: Document, truth_doc: Document | None, file: str) -> Truth:

@@ -6,6 +6,7 @@ from collections.abc import Iterable
 
 import numpy as np
 import shapely
+import shapely.errors
 from shapely.geometry import MultiPolygon, Polygon
 from shapely.geometry.base import BaseGeometry
 
@@ -82,3 +83,14 @@ def circle_ring(cx: float, cy: float, r: float, n: int = 72) -> np.ndarray:
     """A circle as an n-gon ring (FORMAT.md: a circular room has >= 64 vertices)."""
     a = np.linspace(0.0, 2 * np.pi, n, endpoint=False)
     return np.column_stack([cx + r * np.cos(a), cy + r * np.sin(a)])
+
+
+def intersection_area(a: BaseGeometry, b: BaseGeometry) -> float:
+    """Area of a & b, robust to the near-degenerate rings that rotated and buffered
+    outlines produce: on a GEOS topology error both are snapped to a millimetre grid."""
+    try:
+        return float(a.intersection(b).area)
+    except shapely.errors.GEOSException:
+        a = shapely.set_precision(shapely.make_valid(a), 1e-3)
+        b = shapely.set_precision(shapely.make_valid(b), 1e-3)
+        return float(a.intersection(b).area)

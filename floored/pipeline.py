@@ -51,16 +51,24 @@ class Report:
             note = r.error or ("canceled" if r.canceled else "")
             if r.skipped_rejected:
                 note = (note + "; " if note else "") + f"{r.skipped_rejected} rejected before"
-            lines.append(f"{r.cue_id:<22} {len(r.proposals):>9} {r.accepted:>9} "
-                         f"{r.seconds * 1000:>7.0f}ms  {note}")
+            lines.append(
+                f"{r.cue_id:<22} {len(r.proposals):>9} {r.accepted:>9} "
+                f"{r.seconds * 1000:>7.0f}ms  {note}"
+            )
         total = sum(r.seconds for r in self.runs)
-        lines.append(f"{'total':<22} {sum(len(r.proposals) for r in self.runs):>9} "
-                     f"{sum(r.accepted for r in self.runs):>9} {total * 1000:>7.0f}ms")
+        lines.append(
+            f"{'total':<22} {sum(len(r.proposals) for r in self.runs):>9} "
+            f"{sum(r.accepted for r in self.runs):>9} {total * 1000:>7.0f}ms"
+        )
         return "\n".join(lines)
 
 
-def propose(doc: Document, cue_class: type[Cue], params: dict[str, Any] | None = None,
-            feedback: Feedback | None = None) -> CueRun:
+def propose(
+    doc: Document,
+    cue_class: type[Cue],
+    params: dict[str, Any] | None = None,
+    feedback: Feedback | None = None,
+) -> CueRun:
     """Run one cue and return its proposals, leaving out those rejected before."""
     feedback = feedback or Feedback()
     run = CueRun(cue_class.id, cue_class.name)
@@ -79,9 +87,14 @@ def propose(doc: Document, cue_class: type[Cue], params: dict[str, Any] | None =
     return run
 
 
-def optimize(doc: Document, registry: Registry, cue_ids: list[str] | None = None,
-             params: dict[str, dict[str, Any]] | None = None,
-             feedback: Feedback | None = None, history: History | None = None) -> Report:
+def optimize(
+    doc: Document,
+    registry: Registry,
+    cue_ids: list[str] | None = None,
+    params: dict[str, dict[str, Any]] | None = None,
+    feedback: Feedback | None = None,
+    history: History | None = None,
+) -> Report:
     """Run the cues in order, each accepting what its default policy accepts.
 
     ``cue_ids`` picks and orders nothing: the registry's order (walls, corners, rooms,
@@ -118,7 +131,8 @@ def optimize(doc: Document, registry: Registry, cue_ids: list[str] | None = None
         run.seconds += time.perf_counter() - start
         report.runs.append(run)
     if doc.map is not None and doc.map.source != "optimized":
-        history.push(MapCommand("mark the plan optimized",
-                                lambda plan: setattr(plan, "source", "optimized")))
+        history.push(
+            MapCommand("mark the plan optimized", lambda plan: setattr(plan, "source", "optimized"))
+        )
     feedback.progress(1.0)
     return report

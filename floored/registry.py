@@ -77,8 +77,12 @@ class Registry:
     # -- building
 
     @classmethod
-    def discover(cls, plugin_dirs: Iterable[str | Path] = (), entry_points_too: bool = True,
-                 disabled: Iterable[str] = ()) -> Registry:
+    def discover(
+        cls,
+        plugin_dirs: Iterable[str | Path] = (),
+        entry_points_too: bool = True,
+        disabled: Iterable[str] = (),
+    ) -> Registry:
         """Every cue from the entry points and the given folders."""
         registry = cls()
         if entry_points_too:
@@ -179,8 +183,9 @@ class Registry:
 def _import_file(name: str, path: Path) -> ModuleType:
     """Import a plugin file under a private module name."""
     module_name = f"floored_plugin_{name}"
-    spec = importlib.util.spec_from_file_location(module_name, path,
-                                                  submodule_search_locations=None)
+    spec = importlib.util.spec_from_file_location(
+        module_name, path, submodule_search_locations=None
+    )
     if spec is None or spec.loader is None:
         raise ImportError(f"cannot import {path}")
     module = importlib.util.module_from_spec(spec)
@@ -195,6 +200,12 @@ def _import_file(name: str, path: Path) -> ModuleType:
 
 def _cue_classes(module: ModuleType) -> list[type]:
     """Cue subclasses defined in ``module`` itself (not imported into it)."""
-    return [obj for obj in vars(module).values()
-            if inspect.isclass(obj) and issubclass(obj, Cue) and obj is not Cue
-            and obj.__module__ == module.__name__ and not obj.__name__.startswith("_")]
+    return [
+        obj
+        for obj in vars(module).values()
+        if inspect.isclass(obj)
+        and issubclass(obj, Cue)
+        and obj is not Cue
+        and obj.__module__ == module.__name__
+        and not obj.__name__.startswith("_")
+    ]

@@ -6,7 +6,6 @@ import copy
 from typing import Any
 
 import pytest
-
 from sample_docs import make_doc_dict
 
 

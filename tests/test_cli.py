@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -106,3 +107,42 @@ def test_no_traceback_from_the_real_process(tmp_path):
     assert proc.returncode == 2
     assert proc.stderr.strip().count("\n") == 0
     assert "Traceback" not in proc.stderr and "bad.json: line 1 column 2" in proc.stderr
+
+
+def test_optimize_writes_an_optimized_document_and_reports_each_cue(tmp_path, capsys):
+    sys.path.insert(0, str(Path(__file__).parent))
+    from golden_floors import l_floor
+
+    src, out = tmp_path / "l.json", tmp_path / "l-opt.json"
+    src.write_text(json.dumps(l_floor(92.0)))
+    assert main(["optimize", str(src), "-o", str(out), "--set", "corners.tolerance_deg=4"]) == 0
+    report = capsys.readouterr().out
+    assert "walls" in report and "corners" in report and "total" in report
+    saved = json.loads(out.read_text())
+    assert saved["map"]["source"] == "optimized"
+    assert [c["status"] for c in saved["map"]["corners"]] == ["accepted"]
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--cues", "walls,nope"], "--cues: unknown cue 'nope'"),
+        (["--set", "corners.tolerance_deg=99"], "corners.tolerance_deg: must be <= 45"),
+        (["--set", "corners.colour=red"], "corners.colour: unknown parameter"),
+        (["--set", "tolerance"], "expected CUE.PARAM=VALUE"),
+    ],
+)
+def test_optimize_refuses_bad_options_with_exit_2(doc_file, tmp_path, capsys, args, message):
+    out = tmp_path / "out.json"
+    assert main(["optimize", str(doc_file), "-o", str(out), *args]) == 2
+    assert message in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_plugins_lists_builtin_and_broken_plugins(tmp_path, capsys):
+    (tmp_path / "broken.py").write_text("import not_a_module_anywhere\n")
+    assert main(["plugins", "--plugins", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    for cue in ("walls", "corners", "rooms"):
+        assert cue in out
+    assert "broken" in out and "failed" in out and "not_a_module_anywhere" in out

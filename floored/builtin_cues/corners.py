@@ -22,14 +22,38 @@ class RightAngleCorners(Cue):
     name = "Right-angle corners"
     version = "1.0"
     order = 20
-    description = ("Finds where straight hallways meet; a corner within the tolerance of "
-                   "90 degrees is squared by turning the hallways beyond it (with their "
-                   "landmarks and rooms) about the corner onto the longest hallway's axes.")
+    description = (
+        "Finds where straight hallways meet; a corner within the tolerance of "
+        "90 degrees is squared by turning the hallways beyond it (with their "
+        "landmarks and rooms) about the corner onto the longest hallway's axes."
+    )
     params = (
-        Param("tolerance_deg", "float", 5.0, "how far from 90 degrees a right angle may be",
-              minimum=0.0, maximum=45.0, unit="deg"),
-        Param("reach_m", "float", 3.0, "how far past its end a hallway still meets another",
-              minimum=0.0, maximum=20.0, unit="m"),
+        Param(
+            "tolerance_deg",
+            "float",
+            5.0,
+            "how far from 90 degrees a right angle may be",
+            minimum=0.0,
+            maximum=45.0,
+            unit="deg",
+        ),
+        Param(
+            "reach_m",
+            "float",
+            3.0,
+            "how far past its end a hallway still meets another",
+            minimum=0.0,
+            maximum=20.0,
+            unit="m",
+        ),
+        Param(
+            "axes",
+            "choice",
+            "longest",
+            "the building's axes: the longest hallway's "
+            "(the paper) or the length-weighted consensus of all hallways",
+            choices=("longest", "consensus"),
+        ),
     )
 
     def run(self, doc: Document, params: dict[str, Any], feedback: Feedback) -> list[Proposal]:
@@ -45,22 +69,28 @@ class RightAngleCorners(Cue):
         return proposals
 
     def _proposal(self, c: CornerFit, off: float, params: dict[str, Any]) -> Proposal:
-        reach = params["reach_m"]
+        reach, axes = params["reach_m"], params["axes"]
 
         def fix() -> MapCommand:
             def edit(plan: FloorMap) -> None:
                 record_corner(plan, c, "accepted")
-                square_accepted(plan, reach)
+                square_accepted(plan, reach, axes)
 
             return MapCommand(f"square the corner of {c.a} and {c.b}", edit)
 
         return Proposal(
-            cue=self.id, code="right-angle", kind="corner", objects=c.key_ids,
-            message=(f"Hallways {c.a} and {c.b} meet at {c.angle_deg:.1f} deg: a right "
-                     f"angle {off:.1f} deg off; square it"),
+            cue=self.id,
+            code="right-angle",
+            kind="corner",
+            objects=c.key_ids,
+            message=(
+                f"Hallways {c.a} and {c.b} meet at {c.angle_deg:.1f} deg: a right "
+                f"angle {off:.1f} deg off; square it"
+            ),
             # Sure when near 90: 1 at 90 degrees, falling linearly to 0.5 at the tolerance.
             confidence=1.0 - 0.5 * off / max(params["tolerance_deg"], 1e-9),
-            fix=fix, geometry=Point(c.point).buffer(1.0),
+            fix=fix,
+            geometry=Point(c.point).buffer(1.0),
             evidence={"angle_deg": c.angle_deg, "hallways": list(c.key_ids)},
         )
 
@@ -71,7 +101,13 @@ def record_corner(plan: FloorMap, c: CornerFit, status: str) -> None:
         if sorted(corner.hallways) == list(c.key_ids):
             corner.status, corner.angle_deg = status, c.angle_deg
             return
-    plan.corners.append(Corner(id=fresh_id({k.id for k in plan.corners}, "C"),
-                               x=float(c.point[0]), y=float(c.point[1]),
-                               angle_deg=float(c.angle_deg), status=status,
-                               hallways=list(c.key_ids)))
+    plan.corners.append(
+        Corner(
+            id=fresh_id({k.id for k in plan.corners}, "C"),
+            x=float(c.point[0]),
+            y=float(c.point[1]),
+            angle_deg=float(c.angle_deg),
+            status=status,
+            hallways=list(c.key_ids),
+        )
+    )

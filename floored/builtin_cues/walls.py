@@ -38,40 +38,93 @@ class CollinearWalls(Cue):
     name = "Collinear wall segments"
     version = "1.0"
     order = 10
-    description = ("Groups landmarks into walls (DBSCAN on orientation, then offset), fits "
-                   "each wall by majority voting over all particle samples, and builds "
-                   "hallways from facing walls, landmarks, traces and crossings.")
+    description = (
+        "Groups landmarks into walls (DBSCAN on orientation, then offset), fits "
+        "each wall by majority voting over all particle samples, and builds "
+        "hallways from facing walls, landmarks, traces and crossings."
+    )
     params = (
-        Param("orientation_eps_deg", "float", 10.0, "DBSCAN radius for wall orientations",
-              minimum=0.5, maximum=45.0, unit="deg"),
-        Param("offset_eps_m", "float", 1.2, "DBSCAN radius for wall offsets (eq. 2)",
-              minimum=0.1, maximum=10.0, unit="m"),
-        Param("max_gap_m", "float", 25.0, "split a wall where landmarks are farther apart",
-              minimum=1.0, maximum=1000.0, unit="m"),
-        Param("vote_spread_deg", "float", 2.0,
-              "0: the paper's vote (each sample at its own orientation); > 0: each sample "
-              "also votes for lines through it at nearby orientations", minimum=0.0,
-              maximum=10.0, unit="deg"),
-        Param("vote_bin_m", "float", 0.05, "accumulator offset bin", minimum=0.005,
-              maximum=1.0, unit="m"),
-        Param("vote_bin_deg", "float", 0.1, "accumulator orientation bin", minimum=0.01,
-              maximum=2.0, unit="deg"),
-        Param("min_width_m", "float", 1.2, "narrowest hallway", minimum=0.5, maximum=10.0,
-              unit="m"),
-        Param("max_width_m", "float", 5.0, "widest hallway", minimum=0.5, maximum=20.0,
-              unit="m"),
-        Param("min_confidence", "float", 0.3, "the default policy accepts proposals at "
-              "least this sure", minimum=0.0, maximum=1.0),
+        Param(
+            "orientation_eps_deg",
+            "float",
+            10.0,
+            "DBSCAN radius for wall orientations",
+            minimum=0.5,
+            maximum=45.0,
+            unit="deg",
+        ),
+        Param(
+            "offset_eps_m",
+            "float",
+            1.2,
+            "DBSCAN radius for wall offsets (eq. 2)",
+            minimum=0.1,
+            maximum=10.0,
+            unit="m",
+        ),
+        Param(
+            "max_gap_m",
+            "float",
+            25.0,
+            "split a wall where landmarks are farther apart",
+            minimum=1.0,
+            maximum=1000.0,
+            unit="m",
+        ),
+        Param(
+            "vote_spread_deg",
+            "float",
+            2.0,
+            "0: the paper's vote (each sample at its own orientation); > 0: each sample "
+            "also votes for lines through it at nearby orientations",
+            minimum=0.0,
+            maximum=10.0,
+            unit="deg",
+        ),
+        Param(
+            "vote_bin_m",
+            "float",
+            0.05,
+            "accumulator offset bin",
+            minimum=0.005,
+            maximum=1.0,
+            unit="m",
+        ),
+        Param(
+            "vote_bin_deg",
+            "float",
+            0.1,
+            "accumulator orientation bin",
+            minimum=0.01,
+            maximum=2.0,
+            unit="deg",
+        ),
+        Param(
+            "min_width_m", "float", 1.2, "narrowest hallway", minimum=0.5, maximum=10.0, unit="m"
+        ),
+        Param("max_width_m", "float", 5.0, "widest hallway", minimum=0.5, maximum=20.0, unit="m"),
+        Param(
+            "min_confidence",
+            "float",
+            0.3,
+            "the default policy accepts proposals at least this sure",
+            minimum=0.0,
+            maximum=1.0,
+        ),
     )
 
     def run(self, doc: Document, params: dict[str, Any], feedback: Feedback) -> list[Proposal]:
         wall_params = WallParams(
             orientation_eps_deg=params["orientation_eps_deg"],
-            offset_eps_m=params["offset_eps_m"], max_gap_m=params["max_gap_m"],
-            vote_spread_deg=params["vote_spread_deg"], vote_bin_m=params["vote_bin_m"],
-            vote_bin_deg=params["vote_bin_deg"])
-        hall_params = HallwayParams(min_width_m=params["min_width_m"],
-                                    max_width_m=params["max_width_m"])
+            offset_eps_m=params["offset_eps_m"],
+            max_gap_m=params["max_gap_m"],
+            vote_spread_deg=params["vote_spread_deg"],
+            vote_bin_m=params["vote_bin_m"],
+            vote_bin_deg=params["vote_bin_deg"],
+        )
+        hall_params = HallwayParams(
+            min_width_m=params["min_width_m"], max_width_m=params["max_width_m"]
+        )
         walls = fit_walls(doc, wall_params)
         feedback.progress(0.5)
         feedback.check()
@@ -96,15 +149,25 @@ class CollinearWalls(Cue):
             return MapCommand(f"merge {', '.join(wall.landmarks)} onto one wall", edit)
 
         return Proposal(
-            cue=self.id, code="wall", kind="wall", objects=tuple(wall.landmarks),
-            message=(f"{n} landmark{'s' if n > 1 else ''} ({', '.join(wall.landmarks)}) on one "
-                     f"wall at {np.degrees(wall.line.phi):.1f} deg, supported by "
-                     f"{vote.supporting_samples} of {vote.samples} samples"),
-            confidence=float(vote.support), fix=fix, geometry=LineString([a, b]),
-            evidence={"landmarks": n, "samples": vote.samples,
-                      "supporting_samples": vote.supporting_samples,
-                      "orientation_deg": float(np.degrees(wall.line.phi)),
-                      "offset_m": float(wall.line.d)},
+            cue=self.id,
+            code="wall",
+            kind="wall",
+            objects=tuple(wall.landmarks),
+            message=(
+                f"{n} landmark{'s' if n > 1 else ''} ({', '.join(wall.landmarks)}) on one "
+                f"wall at {np.degrees(wall.line.phi):.1f} deg, supported by "
+                f"{vote.supporting_samples} of {vote.samples} samples"
+            ),
+            confidence=float(vote.support),
+            fix=fix,
+            geometry=LineString([a, b]),
+            evidence={
+                "landmarks": n,
+                "samples": vote.samples,
+                "supporting_samples": vote.supporting_samples,
+                "orientation_deg": float(np.degrees(wall.line.phi)),
+                "offset_m": float(wall.line.d),
+            },
         )
 
     def _hallway_proposal(self, doc: Document, h: HallwayFit) -> Proposal:
@@ -119,14 +182,25 @@ class CollinearWalls(Cue):
             return MapCommand(f"hallway {h.id}: {h.width:.1f} m x {h.length:.1f} m", edit)
 
         return Proposal(
-            cue=self.id, code="hallway", kind="hallway", objects=objects,
-            message=(f"Hallway {h.width:.1f} m wide and {h.length:.1f} m long at "
-                     f"{np.degrees(h.phi):.1f} deg, from {h.source}"
-                     + (f" ({', '.join(landmarks)})" if landmarks else "")),
+            cue=self.id,
+            code="hallway",
+            kind="hallway",
+            objects=objects,
+            message=(
+                f"Hallway {h.width:.1f} m wide and {h.length:.1f} m long at "
+                f"{np.degrees(h.phi):.1f} deg, from {h.source}"
+                + (f" ({', '.join(landmarks)})" if landmarks else "")
+            ),
             confidence=HALLWAY_CONFIDENCE[h.source] if h.trace_points or landmarks else 0.3,
-            fix=fix, geometry=LineString(np.vstack([ring, ring[:1]])).convex_hull,
-            evidence={"width_m": h.width, "length_m": h.length, "source": h.source,
-                      "trace_points": h.trace_points, "walls": len(h.walls)},
+            fix=fix,
+            geometry=LineString(np.vstack([ring, ring[:1]])).convex_hull,
+            evidence={
+                "width_m": h.width,
+                "length_m": h.length,
+                "source": h.source,
+                "trace_points": h.trace_points,
+                "walls": len(h.walls),
+            },
         )
 
 
@@ -138,9 +212,13 @@ def apply_hallway(doc: Document, plan: FloorMap, h: HallwayFit) -> None:
     # A hallway of an earlier run over the same strip is replaced, not doubled.
     mine = h.polygon()
     plan.hallways = [
-        old for old in plan.hallways
-        if not (old.straight and old.id != "" and
-                mine.intersection(_poly(old)).area > 0.5 * min(mine.area, _poly(old).area))
+        old
+        for old in plan.hallways
+        if not (
+            old.straight
+            and old.id != ""
+            and mine.intersection(_poly(old)).area > 0.5 * min(mine.area, _poly(old).area)
+        )
     ]
     lower, upper = h.side_lines()
     wall_ids = []
@@ -156,10 +234,15 @@ def apply_hallway(doc: Document, plan: FloorMap, h: HallwayFit) -> None:
             replace_walls(plan, [], a, b, keep_id=wid)
             wall_ids.append(wid)
     axis = h.axis()
-    plan.hallways.append(Hallway(
-        id=fresh_id({x.id for x in plan.hallways}, "H"), polygon=h.ring(), walls=wall_ids,
-        axis=((float(axis[0][0]), float(axis[0][1])), (float(axis[1][0]), float(axis[1][1]))),
-        width=float(h.width)))
+    plan.hallways.append(
+        Hallway(
+            id=fresh_id({x.id for x in plan.hallways}, "H"),
+            polygon=h.ring(),
+            walls=wall_ids,
+            axis=((float(axis[0][0]), float(axis[0][1])), (float(axis[1][0]), float(axis[1][1]))),
+            width=float(h.width),
+        )
+    )
 
 
 def _walls_on(h: HallwayFit, side: Line) -> list[WallFit]:

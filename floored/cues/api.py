@@ -56,8 +56,7 @@ class Param:
         except (TypeError, ValueError):
             raise InputError(f"expected a {self.type}, got {value!r}", where=where) from None
         if self.type == "choice" and out not in self.choices:
-            raise InputError(f"expected one of {', '.join(self.choices)}, got {out!r}",
-                             where=where)
+            raise InputError(f"expected one of {', '.join(self.choices)}, got {out!r}", where=where)
         if self.type in ("int", "float"):
             if out != out:  # NaN
                 raise InputError("not a number", where=where)
@@ -69,8 +68,13 @@ class Param:
 
 
 MIN_CONFIDENCE = Param(
-    "min_confidence", "float", 0.5, "the default policy accepts proposals at least this sure",
-    minimum=0.0, maximum=1.0)
+    "min_confidence",
+    "float",
+    0.5,
+    "the default policy accepts proposals at least this sure",
+    minimum=0.0,
+    maximum=1.0,
+)
 
 
 class Canceled(Exception):
@@ -83,8 +87,11 @@ class Feedback:
     Thread-safe: the editor runs cues off the GUI thread and cancels from it.
     """
 
-    def __init__(self, on_progress: Callable[[float], None] | None = None,
-                 on_message: Callable[[str], None] | None = None):
+    def __init__(
+        self,
+        on_progress: Callable[[float], None] | None = None,
+        on_message: Callable[[str], None] | None = None,
+    ):
         self._canceled = threading.Event()
         self._on_progress = on_progress
         self._on_message = on_message

@@ -7,6 +7,7 @@
 from __future__ import annotations
 
 import json
+import math
 import os
 from pathlib import Path
 from typing import Any
@@ -118,7 +119,59 @@ def parse_document(data: Any) -> Document:
         extra=jr.extra(top, TOP_KEYS),
     )
     _check_references(doc)
+    _check_kept_values(doc)
     return doc
+
+
+def _non_finite(value: Any, path: str) -> str | None:
+    """The path of the first NaN or infinity inside ``value``, if any."""
+    if isinstance(value, float):
+        return None if math.isfinite(value) else path
+    if isinstance(value, dict):
+        for k, v in value.items():
+            found = _non_finite(v, jr.child(path, str(k)))
+            if found:
+                return found
+    elif isinstance(value, list):
+        for i, v in enumerate(value):
+            found = _non_finite(v, jr.child(path, i))
+            if found:
+                return found
+    return None
+
+
+def _check_kept_values(doc: Document) -> None:
+    """Unknown keys are kept and written back, so they too must be valid JSON: Python's
+    reader accepts NaN and Infinity, which JSON (RFC 8259) has no words for."""
+    places: list[tuple[str, dict[str, Any]]] = [("", doc.extra)]
+    places += [(jr.child("landmarks", i), lm.extra) for i, lm in enumerate(doc.landmarks)]
+    places += [(jr.child("traces", i), t.extra) for i, t in enumerate(doc.traces)]
+    if doc.georef is not None:
+        places.append(("georef", doc.georef))
+    if doc.map is not None:
+        m = doc.map
+        places.append(("map", m.extra))
+        for key, items in (
+            ("walls", m.walls),
+            ("hallways", m.hallways),
+            ("rooms", m.rooms),
+            ("landmarks", m.landmarks),
+            ("corners", m.corners),
+        ):
+            places += [(jr.child(jr.child("map", key), i), x.extra) for i, x in enumerate(items)]
+    if doc.truth is not None:
+        t = doc.truth
+        places.append(("truth", t.extra))
+        for key, items in (
+            ("landmarks", t.landmarks),
+            ("hallways", t.hallways),
+            ("rooms", t.rooms),
+        ):
+            places += [(jr.child(jr.child("truth", key), i), x.extra) for i, x in enumerate(items)]
+    for path, extra in places:
+        found = _non_finite(extra, path)
+        if found:
+            raise InputError("not a finite number (JSON has no NaN or Infinity)", where=found)
 
 
 def _georef(value: Any) -> dict[str, float]:

@@ -49,6 +49,14 @@ class Samples:
         total = float(arrays[5].sum())
         if not total > 0:
             raise ValueError("weights must have a positive sum")
+        # Wrapping phi by an odd multiple of pi turns u = (cos phi, sin phi) around, so
+        # the left and right wall lengths swap to keep the segment p - wl u .. p + wr u.
+        turned = np.mod(np.floor(arrays[2] / np.pi), 2) == 1
+        if turned.any():
+            arrays[3], arrays[4] = (
+                np.where(turned, arrays[4], arrays[3]),
+                np.where(turned, arrays[3], arrays[4]),
+            )
         arrays[2] = normalise_phi(arrays[2])
         if abs(total - 1.0) > 1e-12:  # already normalised weights stay bit-identical
             arrays[5] = arrays[5] / total

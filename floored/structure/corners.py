@@ -50,13 +50,15 @@ def hallway_line(h: Hallway) -> tuple[Line, float, float]:
     return Line(phi, float(offsets(p0[0], p0[1], phi))), s0, s1
 
 
-def find_corners(plan: FloorMap, reach: float = 3.0, min_angle_deg: float = 20.0) -> list[CornerFit]:
+def find_corners(
+    plan: FloorMap, reach: float = 3.0, min_angle_deg: float = 20.0
+) -> list[CornerFit]:
     """Every pair of straight hallways whose centrelines cross within ``reach`` of both."""
     straight = [h for h in plan.hallways if h.straight]
     found = []
     for i, a in enumerate(straight):
         la, a0, a1 = hallway_line(a)
-        for b in straight[i + 1:]:
+        for b in straight[i + 1 :]:
             lb, b0, b1 = hallway_line(b)
             if abs(angle_diff_pi(la.phi, lb.phi)) < np.radians(min_angle_deg):
                 continue
@@ -119,8 +121,9 @@ def attachments(plan: FloorMap) -> dict[str, str]:
     return owner
 
 
-def rotate_group(plan: FloorMap, hallway_ids: set[str], centre: np.ndarray, angle: float,
-                 owner: dict[str, str]) -> None:
+def rotate_group(
+    plan: FloorMap, hallway_ids: set[str], centre: np.ndarray, angle: float, owner: dict[str, str]
+) -> None:
     """Turn hallways and everything attached to them about ``centre`` by ``angle``."""
     for h in plan.hallways:
         if h.id in hallway_ids:
@@ -141,8 +144,10 @@ def rotate_group(plan: FloorMap, hallway_ids: set[str], centre: np.ndarray, angl
         if owner.get(f"room:{r.id}") in hallway_ids:
             r.polygon = _rotate_points(r.polygon, centre, angle)
             if r.circle is not None:
-                r.circle.cx, r.circle.cy = (float(v) for v in _rotate_points(
-                    np.array([r.circle.cx, r.circle.cy]), centre, angle))
+                r.circle.cx, r.circle.cy = (
+                    float(v)
+                    for v in _rotate_points(np.array([r.circle.cx, r.circle.cy]), centre, angle)
+                )
     for c in plan.corners:
         if set(c.hallways) <= hallway_ids:
             c.x, c.y = (float(v) for v in _rotate_points(np.array([c.x, c.y]), centre, angle))
@@ -156,26 +161,53 @@ def reference_hallway(plan: FloorMap) -> Hallway | None:
     return max(straight, key=lambda h: np.hypot(*np.subtract(h.axis[1], h.axis[0])))
 
 
-def square_accepted(plan: FloorMap, reach: float = 3.0) -> None:
-    """Turn hallways across every accepted corner onto the reference axes (see module)."""
+def consensus_orientation(plan: FloorMap) -> float:
+    """The building's axes as the length-weighted mean of every straight hallway's
+    orientation modulo 90 degrees (angles multiplied by four so that 0, 90, 180 and 270
+    agree): one skewed hallway, however long, moves it only by its share of the floor."""
+    straight = [h for h in plan.hallways if h.straight]
+    phis = np.array([hallway_line(h)[0].phi for h in straight])
+    lengths = np.array([np.hypot(*np.subtract(h.axis[1], h.axis[0])) for h in straight])
+    angle = np.arctan2(np.sum(lengths * np.sin(4 * phis)), np.sum(lengths * np.cos(4 * phis)))
+    return float(np.mod(angle / 4, np.pi / 2))
+
+
+def square_accepted(plan: FloorMap, reach: float = 3.0, axes: str = "longest") -> None:
+    """Turn hallways across every accepted corner onto the building's axes (see module).
+
+    ``axes`` = "longest" (the default) is the paper's choice, the longest hallway's
+    orientation; "consensus" is :func:`consensus_orientation`, and then the longest
+    hallway itself is turned onto it too (about its middle) when it takes part in an
+    accepted corner. On the simulated floors consensus did not beat the paper's choice
+    (office orientation p90 5.2 against 3.5 degrees, lab alike; bench/accuracy.py
+    --set corners.axes=consensus), so the paper's is the default.
+    """
     ref = reference_hallway(plan)
     if ref is None:
         return
-    ref_phi = hallway_line(ref)[0].phi
-    accepted = {tuple(sorted(c.hallways)) for c in plan.corners
-                if c.status == "accepted" and len(c.hallways) == 2}
-    # The tree: breadth first over all meeting hallways (any angle), from the reference.
+    ref_phi = hallway_line(ref)[0].phi if axes == "longest" else consensus_orientation(plan)
+    accepted = {
+        tuple(sorted(c.hallways))
+        for c in plan.corners
+        if c.status == "accepted" and len(c.hallways) == 2
+    }
+    # The tree: breadth first from the reference, across accepted corners first (so a
+    # hallway turns about the corner a person accepted), then across the other meetings
+    # (so hallways beyond a corner that stays as it is still move with their neighbour).
     adjacency: dict[str, list[str]] = {}
     for c in find_corners(plan, reach):
         adjacency.setdefault(c.a, []).append(c.b)
         adjacency.setdefault(c.b, []).append(c.a)
     parent: dict[str, str] = {}
     order = [ref.id]
-    queue = deque([ref.id])
-    while queue:
-        node = queue.popleft()
-        for nxt in sorted(adjacency.get(node, [])):
-            if nxt not in parent and nxt != ref.id:
+    for accepted_only in (True, False):
+        queue = deque(order)
+        while queue:
+            node = queue.popleft()
+            for nxt in sorted(adjacency.get(node, [])):
+                edge = tuple(sorted((node, nxt)))
+                if nxt in parent or nxt == ref.id or (accepted_only and edge not in accepted):
+                    continue
                 parent[nxt] = node
                 order.append(nxt)
                 queue.append(nxt)
@@ -192,6 +224,18 @@ def square_accepted(plan: FloorMap, reach: float = 3.0) -> None:
         return out
 
     owner = attachments(plan)
+    before = {e.id: (e.x, e.y) for e in plan.landmarks}
+    if axes != "longest" and any(ref.id in edge for edge in accepted):
+        line, s0, s1 = hallway_line(ref)
+        delta = _to_axes(ref_phi, line.phi)
+        if abs(delta) > 1e-12:
+            rotate_group(
+                plan,
+                {h.id for h in plan.hallways},
+                line.point(0.5 * (s0 + s1)),
+                delta,
+                {k: v if v else "" for k, v in owner.items()},
+            )
     for child in order[1:]:
         if tuple(sorted((child, parent[child]))) not in accepted:
             continue
@@ -201,9 +245,53 @@ def square_accepted(plan: FloorMap, reach: float = 3.0) -> None:
         x = line_c.intersect(line_p)
         if x is None:
             continue
-        # The nearest of the reference's two axes.
-        delta = float(angle_diff_pi(ref_phi, line_c.phi))
-        delta = float(angle_diff_pi(ref_phi + np.pi / 2, line_c.phi)) if abs(delta) > np.pi / 4 \
-            else delta
+        delta = _to_axes(ref_phi, line_c.phi)
         if abs(delta) > 1e-12:
             rotate_group(plan, subtree(child), x, delta, owner)
+    keep_in_place(plan, before)
+
+
+def _to_axes(axis: float, phi: float) -> float:
+    """The least turn that brings orientation ``phi`` onto one of the two axes."""
+    delta = float(angle_diff_pi(axis, phi))
+    return float(angle_diff_pi(axis + np.pi / 2, phi)) if abs(delta) > np.pi / 4 else delta
+
+
+def keep_in_place(plan: FloorMap, before: dict[str, tuple[float, float]]) -> None:
+    """Move the whole plan back so that its landmarks' centroid is where it was before
+    squaring.
+
+    Squaring turns hallways about corners, pivoting on the longest hallway; the choice of
+    pivot should not shift the floor as a whole away from the frame of its data (whose
+    walks started from known entrances). Only the shift is undone: the orientation is the
+    axes' (see :func:`square_accepted`).
+    """
+    ids = [e.id for e in plan.landmarks if e.id in before]
+    if not ids:
+        return
+    now = np.array([[e.x, e.y] for e in plan.landmarks if e.id in before])
+    then = np.array([before[i] for i in ids])
+    _translate(plan, then.mean(axis=0) - now.mean(axis=0))
+
+
+def _translate(plan: FloorMap, shift: np.ndarray) -> None:
+    """Move every element of a plan by ``shift``."""
+    dx, dy = float(shift[0]), float(shift[1])
+    for h in plan.hallways:
+        h.polygon = h.polygon + shift
+        h.holes = [r + shift for r in h.holes]
+        if h.axis is not None:
+            h.axis = (
+                (h.axis[0][0] + dx, h.axis[0][1] + dy),
+                (h.axis[1][0] + dx, h.axis[1][1] + dy),
+            )
+    for e in plan.landmarks:
+        e.x, e.y = e.x + dx, e.y + dy
+    for w in plan.walls:
+        w.a, w.b = (w.a[0] + dx, w.a[1] + dy), (w.b[0] + dx, w.b[1] + dy)
+    for r in plan.rooms:
+        r.polygon = r.polygon + shift
+        if r.circle is not None:
+            r.circle.cx, r.circle.cy = r.circle.cx + dx, r.circle.cy + dy
+    for c in plan.corners:
+        c.x, c.y = c.x + dx, c.y + dy

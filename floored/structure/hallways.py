@@ -32,7 +32,7 @@ from floored.structure.lines import (
     offsets,
 )
 from floored.structure.voting import vote_parallel
-from floored.structure.walls import WallFit
+from floored.structure.walls import WallFit, WallParams, merge_walls
 
 
 @dataclass
@@ -95,6 +95,9 @@ class HallwayParams:
     turn_angle_deg: float = 35.0
     crossing_reach_m: float = 4.0
     trace_votes: float = 3.0
+    lone_merge_m: float = 2.5
+    trace_centre: bool = True
+    min_pair_gap_m: float = 0.5
 
 
 @dataclass
@@ -122,8 +125,9 @@ def trace_points(doc: Document) -> TracePoints:
     return TracePoints(np.vstack(xy), np.concatenate(heading), np.concatenate(index))
 
 
-def _in_strip(tp: TracePoints, phi: float, d: float, half: float,
-              params: HallwayParams) -> np.ndarray:
+def _in_strip(
+    tp: TracePoints, phi: float, d: float, half: float, params: HallwayParams
+) -> np.ndarray:
     """Trace points inside a strip and walking along it."""
     off = offsets(tp.xy[:, 0], tp.xy[:, 1], phi)
     parallel = np.abs(angle_diff_pi(tp.heading, phi)) <= np.radians(params.trace_angle_deg)
@@ -161,7 +165,7 @@ def pair_walls(walls: list[WallFit], params: HallwayParams) -> list[tuple[WallFi
             cb = b.line.point(0.5 * (b.s0 + b.s1))
             db = offsets(cb[0], cb[1], phi) - a.line.d
             facing = np.sign(db) == a.side and np.cos(b.line.phi - phi) * b.side * a.side < 0
-            if not facing or not params.min_width_m <= abs(db) <= params.max_width_m:
+            if not facing or not params.min_pair_gap_m <= abs(db) <= params.max_width_m:
                 continue
             sa0, sa1 = a.s0, a.s1
             sb = sorted(along(*b.line.point(s), phi) for s in (b.s0, b.s1))
@@ -191,8 +195,9 @@ def _concat(walls: list[WallFit]) -> tuple[np.ndarray, ...]:
     return tuple(np.concatenate([w.samples[k] for w in walls]) for k in range(4))
 
 
-def _trace_group(tp: TracePoints, phi: float, d: float, width: float,
-                 params: HallwayParams) -> tuple[np.ndarray, ...] | None:
+def _trace_group(
+    tp: TracePoints, phi: float, d: float, width: float, params: HallwayParams
+) -> tuple[np.ndarray, ...] | None:
     """The hallway trace points walking along a strip, as a vote group whose total
     weight is ``params.trace_votes`` landmarks."""
     strip = _in_strip(tp, phi, d, width / 2 + params.trace_margin_m, params)
@@ -203,8 +208,9 @@ def _trace_group(tp: TracePoints, phi: float, d: float, width: float,
     return xy[:, 0], xy[:, 1], np.mod(tp.heading[strip], np.pi), w
 
 
-def _paired_hallway(lower: list[WallFit], upper: list[WallFit], tp: TracePoints,
-                    params: HallwayParams) -> tuple[float, float, float]:
+def _paired_hallway(
+    lower: list[WallFit], upper: list[WallFit], tp: TracePoints, params: HallwayParams
+) -> tuple[float, float, float]:
     """Orientation, centreline offset and width of a hallway between two groups of
     walls, from one joint vote that keeps the two sides parallel.
 
@@ -214,8 +220,10 @@ def _paired_hallway(lower: list[WallFit], upper: list[WallFit], tp: TracePoints,
     their particle clouds' shared orientation error.
     """
     walls = lower + upper
-    phi0 = circular_mean_pi(np.array([w.line.phi for w in walls]),
-                            np.array([len(w.landmarks) for w in walls], dtype=float))
+    phi0 = circular_mean_pi(
+        np.array([w.line.phi for w in walls]),
+        np.array([len(w.landmarks) for w in walls], dtype=float),
+    )
     groups = [_concat(lower), _concat(upper)]
     va, vb = vote_parallel(groups, phi0)[:2]
     for _ in range(2):
@@ -227,11 +235,27 @@ def _paired_hallway(lower: list[WallFit], upper: list[WallFit], tp: TracePoints,
         va, vb = vote_parallel([*groups, walked], phi)[:2]
     phi, da = va.line.phi, va.line.d
     db = float(vb.line.d if np.cos(vb.line.phi - phi) > 0 else -vb.line.d)
-    return phi, 0.5 * (da + db), abs(db - da)
+    d, width = 0.5 * (da + db), abs(db - da)
+    # The centreline: halfway between the walls' and the traces' (people walk near a
+    # hallway's middle). The two come from different evidence (landmark sightings, the
+    # walks themselves) and their errors are partly independent, so their mean beats
+    # either on the simulated floors (see bench/accuracy.py).
+    strip = _in_strip(tp, phi, d, width / 2 + params.trace_margin_m, params)
+    if params.trace_centre and strip.sum() >= 5:
+        d = 0.5 * (d + float(np.median(offsets(tp.xy[strip, 0], tp.xy[strip, 1], phi))))
+    return phi, d, width
 
 
-def _fits_side(w: WallFit, phi: float, d: float, width: float, s0: float, s1: float,
-               doc_xy: np.ndarray, params: HallwayParams) -> int:
+def _fits_side(
+    w: WallFit,
+    phi: float,
+    d: float,
+    width: float,
+    s0: float,
+    s1: float,
+    doc_xy: np.ndarray,
+    params: HallwayParams,
+) -> int:
     """Which side (-1 lower, +1 upper, 0 neither) of a hallway a lone wall lies on."""
     if abs(angle_diff_pi(w.line.phi, phi)) > np.radians(params.pair_angle_deg):
         return 0
@@ -246,8 +270,12 @@ def _fits_side(w: WallFit, phi: float, d: float, width: float, s0: float, s1: fl
     return -facing if facing else (1 if np.median(off) > 0 else -1)
 
 
-def hallways_from_walls(walls: list[WallFit], tp: TracePoints, params: HallwayParams,
-                        best_xy: dict[str, np.ndarray] | None = None) -> list[HallwayFit]:
+def hallways_from_walls(
+    walls: list[WallFit],
+    tp: TracePoints,
+    params: HallwayParams,
+    best_xy: dict[str, np.ndarray] | None = None,
+) -> list[HallwayFit]:
     """One hallway per pair of facing walls (joined by the lone walls that lie along its
     sides), then one per remaining lone wall with a trace side; sized from landmarks and
     traces."""
@@ -265,8 +293,11 @@ def hallways_from_walls(walls: list[WallFit], tp: TracePoints, params: HallwayPa
     shapes = [_paired_hallway(lo, up, tp, params) for lo, up in groups]
     still_lone = []
     for w in lone:
-        xy = np.array([best_xy[lid] for lid in w.landmarks]) if best_xy else (
-            w.line.point(0.5 * (w.s0 + w.s1))[None, :])
+        xy = (
+            np.array([best_xy[lid] for lid in w.landmarks])
+            if best_xy
+            else (w.line.point(0.5 * (w.s0 + w.s1))[None, :])
+        )
         for k, (lo, up) in enumerate(groups):
             phi, d, width = shapes[k]
             ends = [along(*x.line.point(s), phi) for x in lo + up for s in (x.s0, x.s1)]
@@ -277,28 +308,159 @@ def hallways_from_walls(walls: list[WallFit], tp: TracePoints, params: HallwayPa
                 break
         else:
             still_lone.append(w)
+    still_lone = merge_lone_walls(still_lone, params)
     hallways: list[HallwayFit] = []
+    # Landmarks' offsets are rough: a pair voted narrower than a hallway can be keeps its
+    # centreline and takes the typical width of the others.
+    wide = [w for _, _, w in shapes if w >= params.min_width_m]
+    typical = float(np.median(wide)) if wide else params.default_width_m
+    shapes = [(phi, d, w if w >= params.min_width_m else typical) for phi, d, w in shapes]
     for (lo, up), (phi, d, width) in zip(groups, shapes, strict=True):
         ends = [along(*x.line.point(s), phi) for x in lo + up for s in (x.s0, x.s1)]
-        hallways.append(_sized(HallwayFit(id="", phi=phi, d=d, width=width, s0=min(ends),
-                                          s1=max(ends), walls=lo + up, source="walls"),
-                               tp, params))
+        hallways.append(
+            _sized(
+                HallwayFit(
+                    id="",
+                    phi=phi,
+                    d=d,
+                    width=width,
+                    s0=min(ends),
+                    s1=max(ends),
+                    walls=lo + up,
+                    source="walls",
+                ),
+                tp,
+                params,
+            )
+        )
     for a in still_lone:
-        if a.side == 0:
-            continue  # a wall that no hallway trace passes: not a hallway wall
+        # A lone wall's hallway is centred on the traces beside it (people walk near a
+        # hallway's middle, and traces are dense where landmark offsets are rough and
+        # their facing side uncertain) and takes the typical width.
         phi = a.line.phi
         da = _wall_offset_through(a, phi)
-        probe = da + a.side * params.max_width_m / 2
-        strip = _in_strip(tp, phi, probe, params.max_width_m / 2, params)
-        off = offsets(tp.xy[strip, 0], tp.xy[strip, 1], phi)
-        width = params.default_width_m
-        if len(off):
-            width = float(np.clip(2 * abs(float(np.median(off)) - da), params.min_width_m,
-                                  params.max_width_m))
-        hallways.append(_sized(HallwayFit(id="", phi=phi, d=da + a.side * width / 2,
-                                          width=width, s0=a.s0, s1=a.s1, walls=[a],
-                                          source="wall+traces"), tp, params))
-    return hallways
+        strip = _in_strip(tp, phi, da, typical, params)
+        if strip.sum() >= 5:
+            d = float(np.median(offsets(tp.xy[strip, 0], tp.xy[strip, 1], phi)))
+        elif a.side != 0:
+            d = da + a.side * typical / 2
+        else:
+            continue  # no traces and no side: not evidence of a hallway
+        hallways.append(
+            _sized(
+                HallwayFit(
+                    id="",
+                    phi=phi,
+                    d=d,
+                    width=typical,
+                    s0=a.s0,
+                    s1=a.s1,
+                    walls=[a],
+                    source="wall+traces",
+                ),
+                tp,
+                params,
+            )
+        )
+    return merge_duplicates(hallways, tp, params, typical)
+
+
+def merge_duplicates(
+    hallways: list[HallwayFit], tp: TracePoints, params: HallwayParams, typical: float
+) -> list[HallwayFit]:
+    """Merge parallel hallways that overlap along most of the shorter one and lie closer
+    across than their half widths: one walked corridor whose landmarks were rough enough
+    across the wall to be grouped into two. The merged hallway is centred on the traces
+    of both; walls below that centre are its lower side, the others its upper side."""
+    out = list(hallways)
+    merged = True
+    while merged:
+        merged = False
+        for i, a in enumerate(out):
+            for b in out[i + 1 :]:
+                if abs(angle_diff_pi(a.phi, b.phi)) > np.radians(params.pair_angle_deg):
+                    continue
+                mb = b.line.point(0.5 * (b.s0 + b.s1))
+                across = abs(float(offsets(mb[0], mb[1], a.phi)) - a.d)
+                sb = sorted(float(along(*b.line.point(t), a.phi)) for t in (b.s0, b.s1))
+                overlap = min(a.s1, sb[1]) - max(a.s0, sb[0])
+                if across >= 0.5 * (a.width + b.width) or overlap < 0.5 * min(a.length, b.length):
+                    continue
+                out = [h for h in out if h is not a and h is not b]
+                out.append(_merge_two(a, b, tp, params, typical))
+                merged = True
+                break
+            if merged:
+                break
+    return out
+
+
+def _merge_two(
+    a: HallwayFit, b: HallwayFit, tp: TracePoints, params: HallwayParams, typical: float
+) -> HallwayFit:
+    walls = a.walls + b.walls
+    phi = a.phi if a.length >= b.length else b.phi
+    ends = [along(*h.line.point(t), phi) for h in (a, b) for t in (h.s0, h.s1)]
+    da = float(offsets(*a.line.point(0.5 * (a.s0 + a.s1)), phi))
+    db = float(offsets(*b.line.point(0.5 * (b.s0 + b.s1)), phi))
+    strip = _in_strip(tp, phi, 0.5 * (da + db), 0.5 * abs(da - db) + typical / 2, params)
+    centre = (
+        float(np.median(offsets(tp.xy[strip, 0], tp.xy[strip, 1], phi)))
+        if strip.sum() >= 5
+        else 0.5 * (da + db)
+    )
+    lower = [w for w in walls if _wall_offset_through(w, phi) < centre]
+    upper = [w for w in walls if _wall_offset_through(w, phi) >= centre]
+    if lower and upper:
+        phi, d, width = _paired_hallway(lower, upper, tp, params)
+        width = width if width >= params.min_width_m else typical
+        source = "walls"
+    else:
+        d, width, source = centre, typical, "wall+traces"
+    # The joint vote may return the orientation wrapped the other way round (0 vs pi):
+    # measure the extent in the orientation the hallway ends up with.
+    ends = [along(*h.line.point(t), phi) for h in (a, b) for t in (h.s0, h.s1)]
+    return _sized(
+        HallwayFit(
+            id="",
+            phi=phi,
+            d=d,
+            width=width,
+            s0=float(min(ends)),
+            s1=float(max(ends)),
+            walls=walls,
+            source=source,
+        ),
+        tp,
+        params,
+    )
+
+
+def merge_lone_walls(lone: list[WallFit], params: HallwayParams) -> list[WallFit]:
+    """Join lone walls of one hallway: parallel, within ``lone_merge_m`` of each other
+    across, and overlapping or near along. Each would otherwise make its own,
+    overlapping, hallway. Their facing sides are not compared: a landmark's offset can be
+    off by half a hallway's width, which makes the side it faces unreliable."""
+    walls = list(lone)
+    merged = True
+    while merged:
+        merged = False
+        for i, a in enumerate(walls):
+            for b in walls[i + 1 :]:
+                if abs(angle_diff_pi(a.line.phi, b.line.phi)) > np.radians(params.pair_angle_deg):
+                    continue
+                cb = b.line.point(0.5 * (b.s0 + b.s1))
+                across = abs(float(offsets(cb[0], cb[1], a.line.phi)) - a.line.d)
+                sb = sorted(float(along(*b.line.point(t), a.line.phi)) for t in (b.s0, b.s1))
+                gap = max(sb[0] - a.s1, a.s0 - sb[1])
+                if across <= params.lone_merge_m and gap <= params.max_pair_gap_m:
+                    walls = [w for w in walls if w is not a and w is not b]
+                    walls.append(merge_walls(a, b, WallParams()))
+                    merged = True
+                    break
+            if merged:
+                break
+    return walls
 
 
 def _sized(h: HallwayFit, tp: TracePoints, params: HallwayParams) -> HallwayFit:
@@ -316,14 +478,16 @@ def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
     return list(zip(edges[::2], edges[1::2], strict=True))
 
 
-def hallways_from_traces(tp: TracePoints, existing: list[HallwayFit], width: float,
-                         params: HallwayParams) -> list[HallwayFit]:
+def hallways_from_traces(
+    tp: TracePoints, existing: list[HallwayFit], width: float, params: HallwayParams
+) -> list[HallwayFit]:
     """Hallways for the walked stretches that no hallway so far explains."""
     covered = np.zeros(len(tp.xy), dtype=bool)
     for h in existing:
         covered |= _in_strip(tp, h.phi, h.d, h.width / 2 + params.trace_margin_m, params) & (
             (along(tp.xy[:, 0], tp.xy[:, 1], h.phi) >= h.s0 - 1.0)
-            & (along(tp.xy[:, 0], tp.xy[:, 1], h.phi) <= h.s1 + 1.0))
+            & (along(tp.xy[:, 0], tp.xy[:, 1], h.phi) <= h.s1 + 1.0)
+        )
     pieces = []
     for k in np.unique(tp.trace):
         idx = np.flatnonzero(tp.trace == k)
@@ -352,18 +516,29 @@ def hallways_from_traces(tp: TracePoints, existing: list[HallwayFit], width: flo
         for h in found:
             same = abs(angle_diff_pi(h.phi, phi)) < np.radians(params.pair_angle_deg)
             if same and abs(float(np.median(offsets(part[:, 0], part[:, 1], h.phi))) - h.d) < (
-                    width / 2):
+                width / 2
+            ):
                 sh = along(part[:, 0], part[:, 1], h.phi)
                 if sh.min() <= h.s1 + params.trace_join_gap_m and sh.max() >= (
-                        h.s0 - params.trace_join_gap_m):
+                    h.s0 - params.trace_join_gap_m
+                ):
                     h.s0, h.s1 = min(h.s0, float(sh.min())), max(h.s1, float(sh.max()))
                     h.trace_points += len(part)
                     merged = True
                     break
         if not merged:
-            found.append(HallwayFit(id="", phi=phi, d=d, width=width, s0=float(s.min()),
-                                    s1=float(s.max()), source="traces",
-                                    trace_points=len(part)))
+            found.append(
+                HallwayFit(
+                    id="",
+                    phi=phi,
+                    d=d,
+                    width=width,
+                    s0=float(s.min()),
+                    s1=float(s.max()),
+                    source="traces",
+                    trace_points=len(part),
+                )
+            )
     return found
 
 
@@ -405,8 +580,9 @@ def connect_hallways(hallways: list[HallwayFit], params: HallwayParams) -> list[
     return junctions
 
 
-def build_hallways(walls: list[WallFit], doc: Document,
-                   params: HallwayParams) -> tuple[list[HallwayFit], list[Junction]]:
+def build_hallways(
+    walls: list[WallFit], doc: Document, params: HallwayParams
+) -> tuple[list[HallwayFit], list[Junction]]:
     """Every hallway of the floor, connected, with ids H1.. (longest first)."""
     tp = trace_points(doc)
     best_xy = {lm.id: np.array(lm.samples.best()[:2]) for lm in doc.landmarks}

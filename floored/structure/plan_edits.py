@@ -43,17 +43,25 @@ def set_landmark(plan: FloorMap, estimate: LandmarkEstimate) -> None:
     plan.landmarks.append(estimate)
 
 
-def replace_walls(plan: FloorMap, landmarks: list[str], a: np.ndarray, b: np.ndarray,
-                  keep_id: str | None = None) -> str:
+def replace_walls(
+    plan: FloorMap, landmarks: list[str], a: np.ndarray, b: np.ndarray, keep_id: str | None = None
+) -> str:
     """Put one wall a-b in place of every wall holding any of ``landmarks``; its id."""
     held = set(landmarks)
     old = [w for w in plan.walls if held & set(w.landmarks)]
     ids = {w.id for w in plan.walls}
-    wall_id = keep_id or (old[0].id if len(old) == 1 and not old[0].id.startswith("WL")
-                          else fresh_id(ids, "W"))
+    wall_id = keep_id or (
+        old[0].id if len(old) == 1 and not old[0].id.startswith("WL") else fresh_id(ids, "W")
+    )
     plan.walls = [w for w in plan.walls if w not in old and w.id != wall_id]
-    plan.walls.append(Wall(id=wall_id, a=(float(a[0]), float(a[1])),
-                           b=(float(b[0]), float(b[1])), landmarks=sorted(held)))
+    plan.walls.append(
+        Wall(
+            id=wall_id,
+            a=(float(a[0]), float(a[1])),
+            b=(float(b[0]), float(b[1])),
+            landmarks=sorted(held),
+        )
+    )
     return wall_id
 
 
@@ -65,12 +73,18 @@ def carve_trace_area(plan: FloorMap, strip: Polygon) -> None:
             kept.append(h)
             continue
         rest = ring_polygon(h.polygon, h.holes).difference(strip)
-        pieces = [p for p in polygon_parts(rest)
-                  if p.area >= MIN_REMNANT_AREA
-                  and not p.buffer(-MIN_REMNANT_WIDTH / 2).is_empty]
+        pieces = [
+            p
+            for p in polygon_parts(rest)
+            if p.area >= MIN_REMNANT_AREA and not p.buffer(-MIN_REMNANT_WIDTH / 2).is_empty
+        ]
         for k, piece in enumerate(pieces):
-            kept.append(Hallway(id=h.id if k == 0 else f"{h.id}.{k}",
-                                polygon=exterior_ring(piece),
-                                holes=[np.asarray(r.coords)[:-1] for r in piece.interiors],
-                                extra=dict(h.extra)))
+            kept.append(
+                Hallway(
+                    id=h.id if k == 0 else f"{h.id}.{k}",
+                    polygon=exterior_ring(piece),
+                    holes=[np.asarray(r.coords)[:-1] for r in piece.interiors],
+                    extra=dict(h.extra),
+                )
+            )
     plan.hallways = kept

@@ -21,6 +21,9 @@ from floored.geometry import exterior_ring, polygon_parts
 from floored.model import Circle, Room
 from floored.structure.shapes import ShapeFit
 
+FLIP_OVERLAP = 0.25
+"""Share of a placed room lying in hallways above which other turns are tried."""
+
 
 @dataclass
 class Placement:
@@ -44,9 +47,18 @@ def grown_outline(fit: ShapeFit, inset: float) -> Polygon:
     return parts[0] if parts else Point(fit.ring.mean(axis=0)).buffer(0.5)
 
 
-def place_room(room_id: str, door_id: str | None, fit: ShapeFit, door_point: np.ndarray,
-               door_xy: np.ndarray, door_turn: float, door_phi: float,
-               hallways: BaseGeometry, rooms: BaseGeometry, inset: float) -> Placement:
+def place_room(
+    room_id: str,
+    door_id: str | None,
+    fit: ShapeFit,
+    door_point: np.ndarray,
+    door_xy: np.ndarray,
+    door_turn: float,
+    door_phi: float,
+    hallways: BaseGeometry,
+    rooms: BaseGeometry,
+    inset: float,
+) -> Placement:
     """Move and turn a fitted room onto its door.
 
     ``door_turn`` is how far the cues before turned the door's wall (its corrected
@@ -54,7 +66,9 @@ def place_room(room_id: str, door_id: str | None, fit: ShapeFit, door_point: np.
     walked): the room turns with its wall, about the door. A rectangle or polygon is
     then squared to the wall: turned by the least angle that makes its main axes (those
     of its minimum-area rectangle) parallel or perpendicular to the door's wall. That
-    stands unless it puts more than 5% of the room into a hallway; then, of it and the
+    stands unless it puts more than ``FLIP_OVERLAP`` of the room into a hallway (a
+    room walk is good evidence of which way the room lies from its door, and a big room
+    may rightly reach close to a hallway it does not open onto); then, of it and the
     three quarter turns from it, the one with the least overlap with the hallways, then
     with the other rooms, wins (the paper's rule), ties going to the smaller turn.
     """
@@ -71,14 +85,23 @@ def place_room(room_id: str, door_id: str | None, fit: ShapeFit, door_point: np.
     for angle in turns:
         moved = affinity.translate(
             affinity.rotate(outline, angle, origin=(anchor[0], anchor[1]), use_radians=True),
-            door_xy[0] - anchor[0], door_xy[1] - anchor[1])
+            door_xy[0] - anchor[0],
+            door_xy[1] - anchor[1],
+        )
         in_hall = moved.intersection(hallways).area if not hallways.is_empty else 0.0
         in_rooms = moved.intersection(rooms).area if not rooms.is_empty else 0.0
-        candidates.append((round(in_hall, 3), round(in_rooms, 3),
-                           abs(float(np.angle(np.exp(1j * (angle - base))))), angle, moved))
-    # The walked orientation stands unless it puts the room into a hallway.
+        candidates.append(
+            (
+                round(in_hall, 3),
+                round(in_rooms, 3),
+                abs(float(np.angle(np.exp(1j * (angle - base))))),
+                angle,
+                moved,
+            )
+        )
+    # The walked orientation stands unless it puts much of the room into a hallway.
     first = candidates[0]
-    if first[0] <= 0.05 * first[4].area:
+    if first[0] <= FLIP_OVERLAP * first[4].area:
         in_hall, _, _, angle, moved = first
     else:
         in_hall, _, _, angle, moved = min(candidates, key=lambda c: c[:3])
@@ -86,8 +109,9 @@ def place_room(room_id: str, door_id: str | None, fit: ShapeFit, door_point: np.
     if fit.shape == "circle" and fit.radius is not None:
         c = moved.centroid
         circle = Circle(float(c.x), float(c.y), float(fit.radius + inset))
-    room = Room(id=room_id, polygon=exterior_ring(moved), shape=fit.shape, door=door_id,
-                circle=circle)
+    room = Room(
+        id=room_id, polygon=exterior_ring(moved), shape=fit.shape, door=door_id, circle=circle
+    )
     return Placement(room=room, rotation_deg=float(np.degrees(angle)), overlap_m2=in_hall)
 
 

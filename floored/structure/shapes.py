@@ -51,10 +51,28 @@ def min_area_rect(points: np.ndarray) -> tuple[np.ndarray, float]:
     return corners, float(w * h)
 
 
-def fit_room_shape(points: np.ndarray, threshold: float = 0.9, *, step: float = 0.25,
-                                      circle_vertices: int = 72) -> ShapeFit:
+def trim_door_steps(points: np.ndarray, length: float) -> np.ndarray:
+    """A room walk without its first and last ``length`` metres: the steps from the door
+    on the wall to the path inside the room and back are not the room's outline, and
+    left in they stick out of it (lowering r_rec of a rectangular room below 0.9)."""
+    if length <= 0 or len(points) < 8:
+        return points
+    seg = np.hypot(*np.diff(points, axis=0).T)
+    s = np.concatenate([[0.0], np.cumsum(seg)])
+    keep = (s >= length) & (s <= s[-1] - length)
+    return points[keep] if keep.sum() >= 6 else points
+
+
+def fit_room_shape(
+    points: np.ndarray,
+    threshold: float = 0.9,
+    *,
+    step: float = 0.25,
+    door_steps: float = 1.0,
+    circle_vertices: int = 72,
+) -> ShapeFit:
     """Classify and reshape one room walk."""
-    pts = np.asarray(points, dtype=np.float64)
+    pts = trim_door_steps(np.asarray(points, dtype=np.float64), door_steps)
     area = trace_polygon(pts).area
     corners, rect_area = min_area_rect(pts)
     r_rec = area / rect_area if rect_area > 0 else 0.0
@@ -66,8 +84,14 @@ def fit_room_shape(points: np.ndarray, threshold: float = 0.9, *, step: float = 
     if r_rec > threshold:
         return ShapeFit("rectangle", corners, r_rec, r_cir, angle_deg=angle)
     if r_cir > threshold:
-        return ShapeFit("circle", circle_ring(cx, cy, radius, circle_vertices), r_rec, r_cir,
-                        center=(cx, cy), radius=radius)
+        return ShapeFit(
+            "circle",
+            circle_ring(cx, cy, radius, circle_vertices),
+            r_rec,
+            r_cir,
+            center=(cx, cy),
+            radius=radius,
+        )
     k = max(3, math.floor(4 / r_rec)) if r_rec > 0 else 3
     ring = turning_point_polygon(pts, k, step=step)
     return ShapeFit("polygon", ring, r_rec, r_cir)
@@ -94,7 +118,7 @@ def turning_point_polygon(points: np.ndarray, k: int, *, step: float = 0.25) -> 
     scores by its angle and by the length of the walked stretches it joins, so the
     corners of a room win over sharp but short wiggles round furniture or at the door,
     which a purely local derivative ranks highest. Then each corner is moved to where
-    the total-least-squares lines of the stretches of walk on either side cross, so edges
+    the robust lines fitted to the stretches of walk on either side cross, so edges
     run straight along the walked walls.
     """
     p = resample_closed(points, step)
@@ -102,10 +126,27 @@ def turning_point_polygon(points: np.ndarray, k: int, *, step: float = 0.25) -> 
     while len(keep) > max(k, 3):
         q = p[keep]
         prev, nxt = np.roll(q, 1, axis=0), np.roll(q, -1, axis=0)
-        area = 0.5 * np.abs((prev[:, 0] - q[:, 0]) * (nxt[:, 1] - q[:, 1])
-                            - (nxt[:, 0] - q[:, 0]) * (prev[:, 1] - q[:, 1]))
+        area = 0.5 * np.abs(
+            (prev[:, 0] - q[:, 0]) * (nxt[:, 1] - q[:, 1])
+            - (nxt[:, 0] - q[:, 0]) * (prev[:, 1] - q[:, 1])
+        )
         del keep[int(np.argmin(area))]
     return _refit_corners(p, keep)
+
+
+def _robust_line(seg: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """A robust line (centre, direction) through a stretch of walk: OpenCV's fitLine with
+    the Welsch M-estimator, refitted to the points within 0.25 m of it, so a detour round
+    furniture does not tilt the wall it runs along as a least-squares fit would."""
+    pts = seg.astype(np.float32)
+    for _ in range(3):  # then refit to the points that lie on the wall found
+        vx, vy, x0, y0 = cv2.fitLine(pts, cv2.DIST_WELSCH, 0, 0.01, 0.01).ravel()
+        resid = np.abs((seg[:, 0] - x0) * vy - (seg[:, 1] - y0) * vx)
+        inliers = seg[resid <= 0.25].astype(np.float32)
+        if len(inliers) < 3 or len(inliers) == len(pts):
+            break
+        pts = inliers
+    return np.array([x0, y0], dtype=np.float64), np.array([vx, vy], dtype=np.float64)
 
 
 def _refit_corners(p: np.ndarray, corners: list[int]) -> np.ndarray:
@@ -116,11 +157,8 @@ def _refit_corners(p: np.ndarray, corners: list[int]) -> np.ndarray:
     lines = []
     for a, b in zip(corners, corners[1:] + [corners[0] + n], strict=True):
         idx = np.arange(a, b + 1) % n
-        inner = idx[len(idx) // 6: len(idx) - len(idx) // 6] if len(idx) > 6 else idx
-        seg = p[inner]
-        c = seg.mean(axis=0)
-        _, _, vt = np.linalg.svd(seg - c, full_matrices=False)
-        lines.append((c, vt[0]))
+        inner = idx[len(idx) // 6 : len(idx) - len(idx) // 6] if len(idx) > 6 else idx
+        lines.append(_robust_line(p[inner]))
     out = []
     for i in range(k):
         (c1, d1), (c2, d2) = lines[i - 1], lines[i]

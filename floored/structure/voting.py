@@ -57,9 +57,19 @@ class Accumulator:
     centre: np.ndarray  # the local origin (weighted centroid of the samples)
 
 
-def accumulate(x: np.ndarray, y: np.ndarray, phi: np.ndarray, weight: np.ndarray,
-               thetas: np.ndarray, *, spread_deg: float = 2.0, bin_deg: float = 0.1,
-               bin_m: float = 0.05, smooth_m: float = 0.75, smooth_deg: float = 0.5) -> Accumulator:
+def accumulate(
+    x: np.ndarray,
+    y: np.ndarray,
+    phi: np.ndarray,
+    weight: np.ndarray,
+    thetas: np.ndarray,
+    *,
+    spread_deg: float = 2.0,
+    bin_deg: float = 0.1,
+    bin_m: float = 0.05,
+    smooth_m: float = 0.75,
+    smooth_deg: float = 0.5,
+) -> Accumulator:
     """Cast the votes of a group of samples for the orientations ``thetas``."""
     x, y, phi, w = (np.asarray(a, dtype=np.float64) for a in (x, y, phi, weight))
     cx, cy = float(np.average(x, weights=w)), float(np.average(y, weights=w))
@@ -81,9 +91,13 @@ def accumulate(x: np.ndarray, y: np.ndarray, phi: np.ndarray, weight: np.ndarray
     rows = np.broadcast_to(np.arange(len(thetas))[:, None], rho_index.shape)
     np.add.at(acc, (rows.ravel(), rho_index.ravel()), votes.ravel())
     if smooth_m > 0 or smooth_deg > 0:
-        acc = cv2.GaussianBlur(acc, (0, 0), sigmaX=max(smooth_m / bin_m, 0.3),
-                               sigmaY=max(smooth_deg / bin_deg, 0.3),
-                               borderType=cv2.BORDER_CONSTANT)
+        acc = cv2.GaussianBlur(
+            acc,
+            (0, 0),
+            sigmaX=max(smooth_m / bin_m, 0.3),
+            sigmaY=max(smooth_deg / bin_deg, 0.3),
+            borderType=cv2.BORDER_CONSTANT,
+        )
     return Accumulator(acc, thetas, d_max, bin_m, np.array([cx, cy]))
 
 
@@ -104,43 +118,92 @@ def _line_at(a: Accumulator, i: float, j: float) -> Line:
     return Line(phi=wrapped, d=float(offsets(q[0], q[1], wrapped)))
 
 
-def _support(x, y, phi, w, line: Line, bin_deg: float, spread_deg: float,  # noqa: ANN001
-             bin_m: float) -> tuple[float, int]:
+def _support(
+    x,
+    y,
+    phi,
+    w,
+    line: Line,
+    bin_deg: float,
+    spread_deg: float,  # noqa: ANN001
+    bin_m: float,
+) -> tuple[float, int]:
     near = (np.abs(angle_diff_pi(phi, line.phi)) <= np.radians(2 * max(bin_deg, spread_deg))) & (
-        np.abs(offsets(x, y, line.phi) - line.d) <= 4 * bin_m + 0.1)
+        np.abs(offsets(x, y, line.phi) - line.d) <= 4 * bin_m + 0.1
+    )
     return float(w[near].sum() / w.sum()), int(near.sum())
 
 
-def vote_line(x: np.ndarray, y: np.ndarray, phi: np.ndarray, weight: np.ndarray,
-              phi0: float, *, window_deg: float = 8.0, spread_deg: float = 2.0,
-              bin_deg: float = 0.1, bin_m: float = 0.05, smooth_m: float = 0.75, smooth_deg: float = 0.5) -> Vote:
+def vote_line(
+    x: np.ndarray,
+    y: np.ndarray,
+    phi: np.ndarray,
+    weight: np.ndarray,
+    phi0: float,
+    *,
+    window_deg: float = 8.0,
+    spread_deg: float = 2.0,
+    bin_deg: float = 0.1,
+    bin_m: float = 0.05,
+    smooth_m: float = 0.75,
+    smooth_deg: float = 0.5,
+) -> Vote:
     """Vote for the wall line of a group of samples whose orientations are near ``phi0``."""
-    a = accumulate(x, y, phi, weight, theta_grid(phi0, window_deg, bin_deg),
-                   spread_deg=spread_deg, bin_deg=bin_deg, bin_m=bin_m,
-                   smooth_m=smooth_m, smooth_deg=smooth_deg)
+    a = accumulate(
+        x,
+        y,
+        phi,
+        weight,
+        theta_grid(phi0, window_deg, bin_deg),
+        spread_deg=spread_deg,
+        bin_deg=bin_deg,
+        bin_m=bin_m,
+        smooth_m=smooth_m,
+        smooth_deg=smooth_deg,
+    )
     i, j = np.unravel_index(int(np.argmax(a.acc)), a.acc.shape)
     di, dj = _subbin(a.acc, i, j)
     line = _line_at(a, i + di, j + dj)
-    support, n = _support(x, y, phi, np.asarray(weight, dtype=float), line, bin_deg,
-                          spread_deg, bin_m)
+    support, n = _support(
+        x, y, phi, np.asarray(weight, dtype=float), line, bin_deg, spread_deg, bin_m
+    )
     return Vote(line=line, support=support, samples=len(x), supporting_samples=n)
 
 
-def vote_parallel(groups: list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]],
-                  phi0: float, *, window_deg: float = 8.0, spread_deg: float = 2.0,
-                  bin_deg: float = 0.1, bin_m: float = 0.05,
-                  smooth_m: float = 0.75, smooth_deg: float = 0.5) -> list[Vote]:
+def vote_parallel(
+    groups: list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]],
+    phi0: float,
+    *,
+    window_deg: float = 8.0,
+    spread_deg: float = 2.0,
+    bin_deg: float = 0.1,
+    bin_m: float = 0.05,
+    smooth_m: float = 0.75,
+    smooth_deg: float = 0.5,
+) -> list[Vote]:
     """One vote for several parallel walls (the two sides of a hallway): the orientation
     is the one where the walls' best lines together gather the most votes, and each wall
     then takes its best offset at that orientation. Parallelism is imposed in the vote
     instead of averaging two separately fitted orientations afterwards."""
     thetas = theta_grid(phi0, window_deg, bin_deg)
-    accs = [accumulate(*g, thetas, spread_deg=spread_deg, bin_deg=bin_deg, bin_m=bin_m,
-                       smooth_m=smooth_m, smooth_deg=smooth_deg) for g in groups]
+    accs = [
+        accumulate(
+            *g,
+            thetas,
+            spread_deg=spread_deg,
+            bin_deg=bin_deg,
+            bin_m=bin_m,
+            smooth_m=smooth_m,
+            smooth_deg=smooth_deg,
+        )
+        for g in groups
+    ]
     # Each wall's profile is normalised to its peak and weighted by its landmarks (each
     # landmark's weights sum to one, so a wall's total vote is its landmark count).
-    score = sum(a.acc.max(axis=1) / max(a.acc.max(), 1e-12) * float(g[3].sum())
-                for a, g in zip(accs, groups, strict=True))
+    score = sum(
+        a.acc.max(axis=1) / max(a.acc.max(), 1e-12) * float(g[3].sum())
+        for a, g in zip(accs, groups, strict=True)
+    )
     i = int(np.argmax(score))
     di = _subbin(np.asarray(score)[:, None].repeat(3, axis=1), i, 1)[0]
     votes = []
@@ -148,14 +211,16 @@ def vote_parallel(groups: list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndar
         j = int(np.argmax(a.acc[i]))
         dj = _subbin(a.acc, i, j)[1]
         line = _line_at(a, i + di, j + dj)
-        support, n = _support(x, y, phi, np.asarray(w, dtype=float), line, bin_deg,
-                              spread_deg, bin_m)
+        support, n = _support(
+            x, y, phi, np.asarray(w, dtype=float), line, bin_deg, spread_deg, bin_m
+        )
         votes.append(Vote(line=line, support=support, samples=len(x), supporting_samples=n))
     return votes
 
 
 def _subbin(acc: np.ndarray, i: int, j: int) -> tuple[float, float]:
     """Parabolic refinement of a peak position (fractions of a bin in each axis)."""
+
     def refine(a: float, b: float, c: float) -> float:
         denom = a - 2 * b + c
         return 0.0 if denom >= 0 else float(np.clip(0.5 * (a - c) / denom, -0.5, 0.5))

@@ -39,8 +39,7 @@ class WallFit:
     s0: float
     s1: float
     vote: Vote
-    samples: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] = field(repr=False,
-                                                                           default=None)
+    samples: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] = field(repr=False, default=None)
     """All samples of the wall's landmarks (x, y, phi, weight), for later joint votes."""
 
 
@@ -64,8 +63,9 @@ def hallway_lines(doc: Document) -> shapely.Geometry | None:
     return shapely.union_all(lines) if lines else None
 
 
-def facing_sides(xy: np.ndarray, phi: float, traces: shapely.Geometry | None,
-                 reach: float) -> np.ndarray:
+def facing_sides(
+    xy: np.ndarray, phi: float, traces: shapely.Geometry | None, reach: float
+) -> np.ndarray:
     """For each landmark, the side of its wall (sign along the normal) where the nearest
     hallway trace runs; 0 when no trace is within ``reach``."""
     if traces is None or len(xy) == 0:
@@ -83,17 +83,25 @@ def facing_sides(xy: np.ndarray, phi: float, traces: shapely.Geometry | None,
 
 def landmark_extent(lm: Landmark, line: Line) -> tuple[float, float, float]:
     """Where a landmark's wall segment starts, where the landmark is, and where the
-    segment ends, along ``line`` (median wl, wr of its samples, laid off from the
-    projection of its weighted mean location)."""
+    segment ends, along ``line``: each sample's segment p - wl u .. p + wr u is projected
+    onto the line, and the weighted medians of its two ends are taken (samples whose
+    orientation wrapped near 0 and pi point u opposite ways, so ends are compared as
+    points, not as lengths)."""
     s = lm.samples
-    centre = along(np.average(s.x, weights=s.weight), np.average(s.y, weights=s.weight),
-                   line.phi)
-    wl, wr = float(np.median(s.wl)), float(np.median(s.wr))
-    # A landmark's own direction may point the other way along the line (phi near 0 vs
-    # pi): then its left and right swap.
-    if np.cos(s.best()[2] - line.phi) < 0:
-        wl, wr = wr, wl
-    return float(centre - wl), float(centre), float(centre + wr)
+    u = np.column_stack([np.cos(s.phi), np.sin(s.phi)])
+    p = np.column_stack([s.x, s.y])
+    ends = np.stack(
+        [along(*(p - s.wl[:, None] * u).T, line.phi), along(*(p + s.wr[:, None] * u).T, line.phi)]
+    )
+    lo, hi = ends.min(axis=0), ends.max(axis=0)
+    centre = float(np.average(along(s.x, s.y, line.phi), weights=s.weight))
+    return _weighted_median(lo, s.weight), centre, _weighted_median(hi, s.weight)
+
+
+def _weighted_median(values: np.ndarray, weights: np.ndarray) -> float:
+    order = np.argsort(values)
+    cum = np.cumsum(weights[order])
+    return float(values[order][np.searchsorted(cum, 0.5 * cum[-1])])
 
 
 def wall_extent(lms: list[Landmark], line: Line) -> tuple[float, float]:
@@ -101,12 +109,15 @@ def wall_extent(lms: list[Landmark], line: Line) -> tuple[float, float]:
     landmarks of where each says the wall starts and ends: one landmark's bad wall
     length cannot stretch the wall) and covering every landmark."""
     e = np.array([landmark_extent(lm, line) for lm in lms])
-    return (float(min(np.median(e[:, 0]), e[:, 1].min())),
-            float(max(np.median(e[:, 2]), e[:, 1].max())))
+    return (
+        float(min(np.median(e[:, 0]), e[:, 1].min())),
+        float(max(np.median(e[:, 2]), e[:, 1].max())),
+    )
 
 
-def sharpest_orientation(xy: np.ndarray, phi0: float, window_deg: float,
-                         bin_m: float = 0.25, step_deg: float = 0.1) -> float:
+def sharpest_orientation(
+    xy: np.ndarray, phi0: float, window_deg: float, bin_m: float = 0.25, step_deg: float = 0.1
+) -> float:
     """The orientation near ``phi0`` at which the landmarks' offsets bunch up most.
 
     The mean of single noisy orientations is a poor reference for offsets: a degree off
@@ -143,8 +154,9 @@ def group_landmarks(doc: Document, params: WallParams) -> list[list[int]]:
     orientation_labels = cluster_orientations(best[:, 2], params.orientation_eps_deg)
     for label in np.unique(orientation_labels):
         members = np.flatnonzero(orientation_labels == label)
-        theta = sharpest_orientation(best[members, :2], circular_mean_pi(best[members, 2]),
-                                     params.vote_window_deg)
+        theta = sharpest_orientation(
+            best[members, :2], circular_mean_pi(best[members, 2]), params.vote_window_deg
+        )
         sides = facing_sides(best[members, :2], theta, traces, params.side_range_m)
         centre = best[members, :2].mean(axis=0)
         d = offsets(best[members, 0] - centre[0], best[members, 1] - centre[1], theta)
@@ -162,26 +174,42 @@ def group_landmarks(doc: Document, params: WallParams) -> list[list[int]]:
 
 def _samples(lms: list[Landmark]) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """All samples of some landmarks; each landmark's weights sum to one."""
-    return (np.concatenate([lm.samples.x for lm in lms]),
-            np.concatenate([lm.samples.y for lm in lms]),
-            np.concatenate([lm.samples.phi for lm in lms]),
-            np.concatenate([lm.samples.weight for lm in lms]))
+    return (
+        np.concatenate([lm.samples.x for lm in lms]),
+        np.concatenate([lm.samples.y for lm in lms]),
+        np.concatenate([lm.samples.phi for lm in lms]),
+        np.concatenate([lm.samples.weight for lm in lms]),
+    )
 
 
-def _fit(doc: Document, group: list[int], params: WallParams,
-         traces: shapely.Geometry | None) -> WallFit:
+def _fit(
+    doc: Document, group: list[int], params: WallParams, traces: shapely.Geometry | None
+) -> WallFit:
     lms = [doc.landmarks[i] for i in group]
     samples = _samples(lms)
     phi0 = circular_mean_pi(np.array([lm.samples.best()[2] for lm in lms]))
-    vote = vote_line(*samples, phi0, window_deg=params.vote_window_deg,
-                     spread_deg=params.vote_spread_deg, bin_deg=params.vote_bin_deg,
-                     bin_m=params.vote_bin_m)
+    vote = vote_line(
+        *samples,
+        phi0,
+        window_deg=params.vote_window_deg,
+        spread_deg=params.vote_spread_deg,
+        bin_deg=params.vote_bin_deg,
+        bin_m=params.vote_bin_m,
+    )
     s0, s1 = wall_extent(lms, vote.line)
     best_xy = np.array([lm.samples.best()[:2] for lm in lms])
     sides = facing_sides(best_xy, vote.line.phi, traces, params.side_range_m)
     side = int(np.sign(sides.sum())) if sides.any() else 0
-    return WallFit(id="", line=vote.line, landmarks=[lm.id for lm in lms], side=side,
-                   s0=s0, s1=s1, vote=vote, samples=samples)
+    return WallFit(
+        id="",
+        line=vote.line,
+        landmarks=[lm.id for lm in lms],
+        side=side,
+        s0=s0,
+        s1=s1,
+        vote=vote,
+        samples=samples,
+    )
 
 
 def _joins(small: WallFit, big: WallFit, doc: Document, params: WallParams) -> bool:
@@ -195,8 +223,11 @@ def _joins(small: WallFit, big: WallFit, doc: Document, params: WallParams) -> b
     xy = np.array([doc.landmark(lid).samples.best()[:2] for lid in small.landmarks])
     gap = np.abs(offsets(xy[:, 0], xy[:, 1], big.line.phi) - big.line.d)
     s = along(xy[:, 0], xy[:, 1], big.line.phi)
-    return bool(gap.max() <= params.offset_eps_m
-                and s.min() <= big.s1 + params.max_gap_m and s.max() >= big.s0 - params.max_gap_m)
+    return bool(
+        gap.max() <= params.offset_eps_m
+        and s.min() <= big.s1 + params.max_gap_m
+        and s.max() >= big.s0 - params.max_gap_m
+    )
 
 
 def fit_walls(doc: Document, params: WallParams) -> list[WallFit]:
@@ -217,8 +248,7 @@ def fit_walls(doc: Document, params: WallParams) -> list[WallFit]:
         walls.sort(key=lambda w: -len(w.landmarks))
         for i, small in enumerate(walls):
             for big in walls[:i]:
-                if len(big.landmarks) >= len(small.landmarks) and _joins(small, big, doc,
-                                                                         params):
+                if len(big.landmarks) >= len(small.landmarks) and _joins(small, big, doc, params):
                     group = sorted(index[lid] for lid in big.landmarks + small.landmarks)
                     walls = [w for w in walls if w is not small and w is not big]
                     walls.append(_fit(doc, group, params, traces))
@@ -230,3 +260,33 @@ def fit_walls(doc: Document, params: WallParams) -> list[WallFit]:
     for k, w in enumerate(walls, start=1):
         w.id = f"W{k}"
     return walls
+
+
+def merge_walls(a: WallFit, b: WallFit, params: WallParams) -> WallFit:
+    """One wall from two (their samples voted again), e.g. two lone walls along one side
+    of a hallway that the offset clustering kept apart."""
+    samples = tuple(np.concatenate([a.samples[k], b.samples[k]]) for k in range(4))
+    phi0 = circular_mean_pi(
+        np.array([a.line.phi, b.line.phi]),
+        np.array([len(a.landmarks), len(b.landmarks)], dtype=float),
+    )
+    vote = vote_line(
+        *samples,
+        phi0,
+        window_deg=params.vote_window_deg,
+        spread_deg=params.vote_spread_deg,
+        bin_deg=params.vote_bin_deg,
+        bin_m=params.vote_bin_m,
+    )
+    ends = [along(*w.line.point(t), vote.line.phi) for w in (a, b) for t in (w.s0, w.s1)]
+    side = a.side * (1 if np.cos(a.line.phi - vote.line.phi) > 0 else -1)
+    return WallFit(
+        id=a.id,
+        line=vote.line,
+        landmarks=sorted(a.landmarks + b.landmarks),
+        side=side,
+        s0=float(min(ends)),
+        s1=float(max(ends)),
+        vote=vote,
+        samples=samples,
+    )  # type: ignore[arg-type]

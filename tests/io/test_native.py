@@ -263,3 +263,25 @@ def test_save_keeps_the_usual_file_permissions(doc_dict, tmp_path):
     fresh.chmod(0o640)
     save_document(doc, fresh)
     assert fresh.stat().st_mode & 0o777 == 0o640
+
+
+def test_wrapping_phi_keeps_the_wall_segment(doc_dict):
+    s = doc_dict["landmarks"][0]["samples"]
+    s["phi"][0], s["wl"][0], s["wr"][0] = -0.1, 1.0, 3.0  # u points slightly below +x
+    s["phi"][1], s["wl"][1], s["wr"][1] = 2 * np.pi + 0.2, 1.0, 3.0  # even turn: no swap
+    lm = parse_document(doc_dict).landmarks[0].samples
+    assert lm.phi[0] == pytest.approx(np.pi - 0.1)
+    assert (lm.wl[0], lm.wr[0]) == (3.0, 1.0)  # u turned around: left and right swap
+    assert (lm.wl[1], lm.wr[1]) == (1.0, 3.0)
+    p = np.array([lm.x[0], lm.y[0]])
+    u_new = np.array([np.cos(lm.phi[0]), np.sin(lm.phi[0])])
+    u_old = np.array([np.cos(-0.1), np.sin(-0.1)])
+    ends_new = {tuple(np.round(p - lm.wl[0] * u_new, 9)), tuple(np.round(p + lm.wr[0] * u_new, 9))}
+    ends_old = {tuple(np.round(p - 1.0 * u_old, 9)), tuple(np.round(p + 3.0 * u_old, 9))}
+    assert ends_new == ends_old
+
+
+def test_nan_in_a_kept_unknown_key_is_refused_with_its_path(doc_dict):
+    doc_dict["traces"][0]["quality"] = {"scores": [1.0, float("nan")]}
+    with pytest.raises(InputError, match=r"traces\[0\]\.quality\.scores\[1\]: not a finite"):
+        loads_document(json.dumps(doc_dict))

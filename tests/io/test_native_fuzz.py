@@ -6,9 +6,9 @@ import copy
 import json
 from typing import Any
 
-from sample_docs import make_doc_dict
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from sample_docs import make_doc_dict
 
 from floored.errors import InputError
 from floored.io.native import document_to_dict, dumps_document, loads_document, parse_document
