@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from golden_floors import room_walk
 from shapely.geometry import Polygon
 
 from floored.builtin_cues.rooms import RoomShapes
 from floored.io.native import parse_document
 from floored.pipeline import propose
 from floored.structure.shapes import fit_room_shape
-from golden_floors import room_walk
 
 
 def test_a_circular_walk_is_a_circle():

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from golden_floors import l_floor
 
 from floored.builtin_cues.corners import RightAngleCorners
 from floored.builtin_cues.walls import CollinearWalls
@@ -13,7 +14,6 @@ from floored.io.native import parse_document
 from floored.pipeline import optimize, propose
 from floored.registry import Registry
 from floored.structure.corners import hallway_line
-from golden_floors import l_floor
 
 
 def registry(*cues):
