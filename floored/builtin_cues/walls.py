@@ -123,7 +123,9 @@ class CollinearWalls(Cue):
             vote_bin_deg=params["vote_bin_deg"],
         )
         hall_params = HallwayParams(
-            min_width_m=params["min_width_m"], max_width_m=params["max_width_m"]
+            min_width_m=params["min_width_m"],
+            max_width_m=params["max_width_m"],
+            walls=wall_params,
         )
         walls = fit_walls(doc, wall_params)
         feedback.progress(0.5)

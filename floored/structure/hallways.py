@@ -97,6 +97,7 @@ class HallwayParams:
     trace_votes: float = 3.0
     lone_merge_m: float = 2.5
     trace_centre: bool = True
+    walls: WallParams = field(default_factory=WallParams)
     min_pair_gap_m: float = 0.5
 
 
@@ -455,7 +456,7 @@ def merge_lone_walls(lone: list[WallFit], params: HallwayParams) -> list[WallFit
                 gap = max(sb[0] - a.s1, a.s0 - sb[1])
                 if across <= params.lone_merge_m and gap <= params.max_pair_gap_m:
                     walls = [w for w in walls if w is not a and w is not b]
-                    walls.append(merge_walls(a, b, WallParams()))
+                    walls.append(merge_walls(a, b, params.walls))
                     merged = True
                     break
             if merged:

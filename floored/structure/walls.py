@@ -56,6 +56,17 @@ class WallParams:
     vote_bin_deg: float = 0.1
     vote_bin_m: float = 0.05
 
+    def vote(self, samples: tuple[np.ndarray, ...], phi0: float) -> Vote:
+        """Majority vote for the line of ``samples`` (x, y, phi, weight) near ``phi0``."""
+        return vote_line(
+            *samples,
+            phi0,
+            window_deg=self.vote_window_deg,
+            spread_deg=self.vote_spread_deg,
+            bin_deg=self.vote_bin_deg,
+            bin_m=self.vote_bin_m,
+        )
+
 
 def hallway_lines(doc: Document) -> shapely.Geometry | None:
     """All hallway traces as one multi-line (None without hallway traces)."""
@@ -188,14 +199,7 @@ def _fit(
     lms = [doc.landmarks[i] for i in group]
     samples = _samples(lms)
     phi0 = circular_mean_pi(np.array([lm.samples.best()[2] for lm in lms]))
-    vote = vote_line(
-        *samples,
-        phi0,
-        window_deg=params.vote_window_deg,
-        spread_deg=params.vote_spread_deg,
-        bin_deg=params.vote_bin_deg,
-        bin_m=params.vote_bin_m,
-    )
+    vote = params.vote(samples, phi0)
     s0, s1 = wall_extent(lms, vote.line)
     best_xy = np.array([lm.samples.best()[:2] for lm in lms])
     sides = facing_sides(best_xy, vote.line.phi, traces, params.side_range_m)
@@ -270,14 +274,7 @@ def merge_walls(a: WallFit, b: WallFit, params: WallParams) -> WallFit:
         np.array([a.line.phi, b.line.phi]),
         np.array([len(a.landmarks), len(b.landmarks)], dtype=float),
     )
-    vote = vote_line(
-        *samples,
-        phi0,
-        window_deg=params.vote_window_deg,
-        spread_deg=params.vote_spread_deg,
-        bin_deg=params.vote_bin_deg,
-        bin_m=params.vote_bin_m,
-    )
+    vote = params.vote(samples, phi0)
     ends = [along(*w.line.point(t), vote.line.phi) for w in (a, b) for t in (w.s0, w.s1)]
     side = a.side * (1 if np.cos(a.line.phi - vote.line.phi) > 0 else -1)
     return WallFit(
