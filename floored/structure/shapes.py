@@ -59,6 +59,7 @@ def trim_door_steps(points: np.ndarray, length: float) -> np.ndarray:
         return points
     seg = np.hypot(*np.diff(points, axis=0).T)
     s = np.concatenate([[0.0], np.cumsum(seg)])
+    length = min(length, 0.03 * s[-1])  # a small room's walk loses no corner to it
     keep = (s >= length) & (s <= s[-1] - length)
     return points[keep] if keep.sum() >= 6 else points
 
