@@ -4,22 +4,24 @@ VENV = .venv
 STAMP = $(VENV)/.installed
 
 # Folders that ruff looks at (bench/ may not exist yet in a fresh clone).
-LINT_DIRS = $(wildcard floored tests bench)
+LINT_DIRS = $(wildcard floored tests bench plugins)
 
 .PHONY: install test demo gui bench lint clean
 
 install: $(STAMP)
 
-$(STAMP): pyproject.toml scripts/system-packages.txt
+$(STAMP): pyproject.toml scripts/system-packages.txt plugins/floored-diagonals/pyproject.toml
 	bash scripts/setup-system.sh
 	test -x $(VENV)/bin/python || $(PY) -m venv $(VENV)
 	$(VENV)/bin/python -m pip install -q --upgrade pip
 	$(VENV)/bin/pip install -q -e '.[test]'
+	$(VENV)/bin/pip install -q -e plugins/floored-diagonals
 	touch $@
 
 test: $(STAMP)
 	QT_QPA_PLATFORM=offscreen $(VENV)/bin/ruff check $(LINT_DIRS)
 	QT_QPA_PLATFORM=offscreen $(VENV)/bin/python -m pytest
+	QT_QPA_PLATFORM=offscreen $(VENV)/bin/python -m pytest plugins/floored-diagonals/tests
 
 demo: $(STAMP)
 	mkdir -p out

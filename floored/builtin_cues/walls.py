@@ -104,6 +104,15 @@ class CollinearWalls(Cue):
         ),
         Param("max_width_m", "float", 5.0, "widest hallway", minimum=0.5, maximum=20.0, unit="m"),
         Param(
+            "trace_centre",
+            "float",
+            0.5,
+            "how far a hallway's centreline moves from its walls' towards its traces' "
+            "(0: walls only, as the paper; 1: traces only)",
+            minimum=0.0,
+            maximum=1.0,
+        ),
+        Param(
             "min_confidence",
             "float",
             0.3,
@@ -126,6 +135,7 @@ class CollinearWalls(Cue):
             min_width_m=params["min_width_m"],
             max_width_m=params["max_width_m"],
             walls=wall_params,
+            trace_centre=params["trace_centre"],
         )
         walls = fit_walls(doc, wall_params)
         feedback.progress(0.5)

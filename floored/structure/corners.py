@@ -24,6 +24,9 @@ import numpy as np
 from floored.model import FloorMap, Hallway
 from floored.structure.lines import Line, along, angle_diff_pi, direction, offsets
 
+RIGHT_ANGLE_RANGE_DEG = 30.0
+"""Accepted corners this far from 90 degrees are not right angles to square."""
+
 
 @dataclass
 class CornerFit:
@@ -186,10 +189,14 @@ def square_accepted(plan: FloorMap, reach: float = 3.0, axes: str = "longest") -
     if ref is None:
         return
     ref_phi = hallway_line(ref)[0].phi if axes == "longest" else consensus_orientation(plan)
+    # Only right angles are squared: a corner another cue accepted at another angle (a
+    # 45-degree diagonal, say) is kept as it is.
     accepted = {
         tuple(sorted(c.hallways))
         for c in plan.corners
-        if c.status == "accepted" and len(c.hallways) == 2
+        if c.status == "accepted"
+        and len(c.hallways) == 2
+        and abs(c.angle_deg - 90.0) < RIGHT_ANGLE_RANGE_DEG
     }
     # The tree: breadth first from the reference, across accepted corners first (so a
     # hallway turns about the corner a person accepted), then across the other meetings

@@ -96,7 +96,8 @@ class HallwayParams:
     crossing_reach_m: float = 4.0
     trace_votes: float = 3.0
     lone_merge_m: float = 2.5
-    trace_centre: bool = True
+    trace_centre: float = 0.5
+    """How far the centreline moves from the walls' towards the traces' (0 to 1)."""
     walls: WallParams = field(default_factory=WallParams)
     min_pair_gap_m: float = 0.5
 
@@ -237,13 +238,14 @@ def _paired_hallway(
     phi, da = va.line.phi, va.line.d
     db = float(vb.line.d if np.cos(vb.line.phi - phi) > 0 else -vb.line.d)
     d, width = 0.5 * (da + db), abs(db - da)
-    # The centreline: halfway between the walls' and the traces' (people walk near a
-    # hallway's middle). The two come from different evidence (landmark sightings, the
+    # The centreline: between the walls' and the traces' (people walk near a hallway's
+    # middle), by default halfway. The two come from different evidence (landmark sightings, the
     # walks themselves) and their errors are partly independent, so their mean beats
     # either on the simulated floors (see bench/accuracy.py).
     strip = _in_strip(tp, phi, d, width / 2 + params.trace_margin_m, params)
-    if params.trace_centre and strip.sum() >= 5:
-        d = 0.5 * (d + float(np.median(offsets(tp.xy[strip, 0], tp.xy[strip, 1], phi))))
+    if params.trace_centre > 0 and strip.sum() >= 5:
+        walked = float(np.median(offsets(tp.xy[strip, 0], tp.xy[strip, 1], phi)))
+        d = (1 - params.trace_centre) * d + params.trace_centre * walked
     return phi, d, width
 
 

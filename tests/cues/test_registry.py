@@ -97,8 +97,8 @@ def test_duplicate_ids_and_missing_folder(tmp_path):
 
 def test_builtin_cues_come_from_entry_points():
     reg = Registry.discover()
-    ids = [r.id for r in reg.loaded()]
-    assert ids[:3] == ["walls", "corners", "rooms"]
+    ids = [r.id for r in reg.loaded() if r.origin == "built-in"]
+    assert ids == ["walls", "corners", "rooms"]  # in pipeline order
     assert all(r.origin == "built-in" for r in reg.records if r.id in ids[:3])
 
 
