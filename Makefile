@@ -36,6 +36,9 @@ gui: $(STAMP)
 bench: $(STAMP)
 	$(VENV)/bin/python bench/accuracy.py
 	$(VENV)/bin/python bench/io_speed.py
+	$(VENV)/bin/python bench/optimize_speed.py
+	$(VENV)/bin/python bench/export_speed.py
+	QT_QPA_PLATFORM=offscreen $(VENV)/bin/python bench/gui_speed.py
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check $(LINT_DIRS)

@@ -425,13 +425,10 @@ def _truth(value: Any, path: str) -> Truth:
 
 
 def _check_references(doc: Document) -> None:
-    """Traces must name doors that exist, and rooms the document knows of."""
+    """A room trace's door must be a door landmark, and the room it names must be that
+    door's room when the door says which room it opens into. (A room named only by its
+    traces is fine: FORMAT.md makes a door's ``room`` optional.)"""
     landmarks = doc.landmark_index()
-    rooms = {lm.room for lm in doc.landmarks if lm.room}
-    if doc.map is not None:
-        rooms |= {r.id for r in doc.map.rooms}
-    if doc.truth is not None:
-        rooms |= {r.id for r in doc.truth.rooms}
     for i, trace in enumerate(doc.traces):
         path = jr.child("traces", i)
         if trace.door is not None:
@@ -447,11 +444,11 @@ def _check_references(doc: Document) -> None:
                     f"({door_room!r})",
                     where=jr.child(path, "room"),
                 )
-        if trace.room is not None and trace.room not in rooms:
-            raise InputError(
-                f"unknown room {trace.room!r}: no door, map room or truth room has that id",
-                where=jr.child(path, "room"),
-            )
+            if landmarks[trace.door].kind != "door":
+                raise InputError(
+                    f"landmark {trace.door!r} is a {landmarks[trace.door].kind}, not a door",
+                    where=jr.child(path, "door"),
+                )
 
 
 # ---------------------------------------------------------------- writing

@@ -197,11 +197,18 @@ def test_bad_value_is_named_by_its_json_path(doc_dict, tmp_path, path, value, wh
     assert "\n" not in text
 
 
-def test_unknown_room_is_refused(doc_dict):
-    doc_dict["landmarks"][0].pop("room")
-    doc_dict["truth"]["rooms"][0]["id"] = "R2"
-    with pytest.raises(InputError, match=r"traces\[1\]\.room: unknown room 'R1'"):
+def test_a_room_trace_needs_a_door_for_its_door(doc_dict):
+    doc_dict["traces"][1]["door"] = "L2"  # a poster
+    with pytest.raises(InputError, match=r"traces\[1\]\.door: landmark 'L2' is a poster"):
         parse_document(doc_dict)
+
+
+def test_rooms_named_only_by_their_traces_are_fine(doc_dict):
+    # FORMAT.md: a door's room is optional, so a raw input may name rooms only in traces.
+    doc_dict["landmarks"][0].pop("room")
+    doc_dict.pop("truth")
+    doc = parse_document(doc_dict)
+    assert doc.traces[1].room == "R1"
 
 
 @pytest.mark.parametrize("key", ["format", "version", "units", "landmarks", "traces"])

@@ -1,0 +1,264 @@
+"""The map view: zoom about the cursor, pan, fit, a metre grid and a scale bar.
+
+Model coordinates are metres with y up; the view's transform is scale(s, -s), so scene
+coordinates are model coordinates and only constant-size items (labels, markers) need
+to keep themselves upright.
+"""
+
+from __future__ import annotations
+
+import math
+
+from PySide6.QtCore import QPoint, QPointF, QRectF, Qt, Signal
+from PySide6.QtGui import (
+    QColor,
+    QFont,
+    QKeyEvent,
+    QMouseEvent,
+    QPainter,
+    QPen,
+    QTransform,
+    QWheelEvent,
+)
+from PySide6.QtWidgets import QFrame, QGraphicsView, QWidget
+
+from floored.app import style
+from floored.app.layers import MapScene
+
+MIN_SCALE, MAX_SCALE = 0.2, 4000.0
+"""Pixels per metre."""
+WHEEL_STEP = 1.0015
+"""Zoom factor per eighth of a degree of wheel rotation (a notch of 15 degrees: ~1.2x)."""
+SCENE_MARGIN = 2000.0
+"""Metres of room to pan around the floor."""
+GRID_STEPS = (0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0)
+SCALE_BAR_STEPS = (0.5, 1, 2, 5, 10, 20, 50, 100, 200, 500, 1000)
+
+
+class MapCanvas(QGraphicsView):
+    """A QGraphicsView for a :class:`MapScene`, navigated like a CAD or GIS canvas."""
+
+    cursorMoved = Signal(float, float)
+    """Model coordinates (metres, y up) under the mouse."""
+    scaleChanged = Signal(float)
+    """Pixels per metre."""
+
+    def __init__(self, scene: MapScene, parent: QWidget | None = None):
+        super().__init__(scene, parent)
+        self.map_scene = scene
+        self.setRenderHints(QPainter.RenderHint.Antialiasing | QPainter.RenderHint.TextAntialiasing)
+        self.setFrameShape(QFrame.Shape.NoFrame)
+        self.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        self.setVerticalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        self.setTransformationAnchor(QGraphicsView.ViewportAnchor.NoAnchor)
+        self.setResizeAnchor(QGraphicsView.ViewportAnchor.AnchorViewCenter)
+        self.setViewportUpdateMode(QGraphicsView.ViewportUpdateMode.SmartViewportUpdate)
+        self.setDragMode(QGraphicsView.DragMode.NoDrag)
+        self.setMouseTracking(True)
+        self.viewport().setMouseTracking(True)
+        self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
+        self.setTransform(QTransform.fromScale(10.0, -10.0))
+        self._pan_from: QPoint | None = None
+        self._space = False
+        self.update_scene_rect()
+
+    # -- geometry
+
+    @property
+    def pixels_per_metre(self) -> float:
+        return abs(self.transform().m11())
+
+    def update_scene_rect(self) -> None:
+        """Let the view pan well beyond the floor."""
+        r = self.map_scene.content_rect()
+        m = SCENE_MARGIN + max(r.width(), r.height())
+        self.setSceneRect(r.adjusted(-m, -m, m, m))
+
+    def set_scale(self, s: float) -> None:
+        """Set pixels per metre, keeping the view centre and the y flip."""
+        s = min(MAX_SCALE, max(MIN_SCALE, s))
+        centre = self.mapToScene(self.viewport().rect().center())
+        self.setTransform(QTransform.fromScale(s, -s))
+        self.centerOn(centre)
+        self._scale_changed()
+
+    def fit(self, rect: QRectF | None = None, margin: float = 0.06) -> None:
+        """Frame ``rect`` (model metres; default the whole floor) in the view."""
+        rect = rect if rect is not None else self.map_scene.content_rect()
+        vw, vh = max(1, self.viewport().width()), max(1, self.viewport().height())
+        w, h = max(rect.width(), 1e-3), max(rect.height(), 1e-3)
+        s = min(vw / w, vh / h) * (1 - 2 * margin)
+        s = min(MAX_SCALE, max(MIN_SCALE, s))
+        self.setTransform(QTransform.fromScale(s, -s))
+        self.centerOn(rect.center())
+        self._scale_changed()
+
+    def frame(self, rect: QRectF, min_span: float = 14.0) -> None:
+        """Zoom to a proposal or element: fit it with room around, never closer than
+        ``min_span`` metres across, and keep the zoom when it already fits comfortably."""
+        span = max(rect.width(), rect.height(), min_span)
+        target = QRectF(rect.center().x() - span / 2, rect.center().y() - span / 2, span, span)
+        visible = self.visible_rect()
+        if (
+            visible.contains(rect)
+            and max(rect.width(), rect.height()) * 4 > min(visible.width(), visible.height()) * 0.15
+        ):
+            self.centerOn(rect.center())
+            return
+        self.fit(target.adjusted(-span * 0.4, -span * 0.4, span * 0.4, span * 0.4), margin=0)
+
+    def visible_rect(self) -> QRectF:
+        """The model rectangle shown in the viewport."""
+        return self.mapToScene(self.viewport().rect()).boundingRect()
+
+    def zoom_by(self, factor: float, anchor: QPointF | None = None) -> None:
+        """Zoom by ``factor`` about ``anchor`` (viewport pixels; default the centre): the
+        model point under the anchor stays under it."""
+        vc = QPointF(self.viewport().rect().center())
+        anchor = anchor if anchor is not None else vc
+        s = min(MAX_SCALE, max(MIN_SCALE, self.pixels_per_metre * factor))
+        if abs(s - self.pixels_per_metre) < 1e-12:
+            return
+        before = self.mapToScene(anchor.toPoint())
+        self.setTransform(QTransform.fromScale(s, -s))
+        self.centerOn(
+            QPointF(before.x() + (vc.x() - anchor.x()) / s, before.y() - (vc.y() - anchor.y()) / s)
+        )
+        self._scale_changed()
+
+    def pan_by(self, dx: int, dy: int) -> None:
+        """Move the view contents by (dx, dy) pixels."""
+        h, v = self.horizontalScrollBar(), self.verticalScrollBar()
+        h.setValue(h.value() - dx)
+        v.setValue(v.value() - dy)
+
+    def _scale_changed(self) -> None:
+        self.map_scene.set_scale(self.pixels_per_metre)
+        self.scaleChanged.emit(self.pixels_per_metre)
+        self.viewport().update()
+
+    # -- input
+
+    def wheelEvent(self, event: QWheelEvent) -> None:
+        delta = event.angleDelta().y() or event.pixelDelta().y()
+        if delta:
+            self.zoom_by(WHEEL_STEP**delta, event.position())
+        event.accept()
+
+    def mousePressEvent(self, event: QMouseEvent) -> None:
+        pans = event.button() in (Qt.MouseButton.MiddleButton, Qt.MouseButton.RightButton) or (
+            event.button() == Qt.MouseButton.LeftButton and self._space
+        )
+        if pans:
+            self._pan_from = event.position().toPoint()
+            self.viewport().setCursor(Qt.CursorShape.ClosedHandCursor)
+            event.accept()
+            return
+        super().mousePressEvent(event)
+
+    def mouseMoveEvent(self, event: QMouseEvent) -> None:
+        p = self.mapToScene(event.position().toPoint())
+        self.cursorMoved.emit(p.x(), p.y())
+        if self._pan_from is not None:
+            now = event.position().toPoint()
+            d = now - self._pan_from
+            self._pan_from = now
+            self.pan_by(d.x(), d.y())
+            event.accept()
+            return
+        super().mouseMoveEvent(event)
+
+    def mouseReleaseEvent(self, event: QMouseEvent) -> None:
+        if self._pan_from is not None:
+            self._pan_from = None
+            self.viewport().setCursor(
+                Qt.CursorShape.OpenHandCursor if self._space else Qt.CursorShape.ArrowCursor
+            )
+            event.accept()
+            return
+        super().mouseReleaseEvent(event)
+
+    def keyPressEvent(self, event: QKeyEvent) -> None:
+        if event.key() == Qt.Key.Key_Space and not event.isAutoRepeat():
+            self._space = True
+            self.viewport().setCursor(Qt.CursorShape.OpenHandCursor)
+            event.accept()
+            return
+        if event.key() == Qt.Key.Key_Space:
+            event.accept()
+            return
+        super().keyPressEvent(event)
+
+    def keyReleaseEvent(self, event: QKeyEvent) -> None:
+        if event.key() == Qt.Key.Key_Space and not event.isAutoRepeat():
+            self._space = False
+            self.viewport().setCursor(Qt.CursorShape.ArrowCursor)
+            event.accept()
+            return
+        super().keyReleaseEvent(event)
+
+    def contextMenuEvent(self, event) -> None:  # noqa: ANN001 - right drag pans instead
+        event.accept()
+
+    # -- background and overlays
+
+    def drawBackground(self, painter: QPainter, rect: QRectF) -> None:
+        painter.fillRect(rect, style.BACKGROUND)
+        s = self.pixels_per_metre
+        step = next((g for g in GRID_STEPS if g * s >= 12), GRID_STEPS[-1])
+        major = step * (5 if str(step)[0] in "125" and step * 5 * s < 400 else 2)
+        for spacing, colour in ((step, style.GRID_MINOR), (major, style.GRID_MAJOR)):
+            if spacing * s < 6:
+                continue
+            pen = QPen(colour, 1.0)
+            pen.setCosmetic(True)
+            painter.setPen(pen)
+            x0 = math.floor(rect.left() / spacing) * spacing
+            y0 = math.floor(rect.top() / spacing) * spacing
+            lines_x = int((rect.right() - x0) / spacing) + 1
+            lines_y = int((rect.bottom() - y0) / spacing) + 1
+            if lines_x + lines_y > 2000:
+                continue
+            for i in range(lines_x):
+                x = x0 + i * spacing
+                painter.drawLine(QPointF(x, rect.top()), QPointF(x, rect.bottom()))
+            for i in range(lines_y):
+                y = y0 + i * spacing
+                painter.drawLine(QPointF(rect.left(), y), QPointF(rect.right(), y))
+
+    def grid_step(self) -> float:
+        """Metres between minor grid lines at the current zoom."""
+        s = self.pixels_per_metre
+        return next((g for g in GRID_STEPS if g * s >= 12), GRID_STEPS[-1])
+
+    def drawForeground(self, painter: QPainter, rect: QRectF) -> None:
+        painter.save()
+        painter.resetTransform()
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+        self._draw_scale_bar(painter)
+        painter.restore()
+
+    def _draw_scale_bar(self, painter: QPainter) -> None:
+        s = self.pixels_per_metre
+        metres = next((m for m in reversed(SCALE_BAR_STEPS) if m * s <= 160), SCALE_BAR_STEPS[0])
+        length = metres * s
+        x, y = 18.0, self.viewport().height() - 22.0
+        box = QRectF(x - 8, y - 22, length + 64, 34)
+        painter.setPen(Qt.PenStyle.NoPen)
+        painter.setBrush(QColor(255, 255, 255, 215))
+        painter.drawRoundedRect(box, 4, 4)
+        dark = QColor(40, 40, 44)
+        painter.setPen(QPen(dark, 1.2))
+        half = length / 2
+        painter.fillRect(QRectF(x, y - 4, half, 5), dark)
+        painter.setBrush(Qt.BrushStyle.NoBrush)
+        painter.drawRect(QRectF(x, y - 4, length, 5))
+        font = QFont()
+        font.setPointSizeF(8.0)
+        painter.setFont(font)
+        label = f"{metres:g} m"
+        painter.drawText(QPointF(x, y - 8), "0")
+        painter.drawText(
+            QPointF(x + length - painter.fontMetrics().horizontalAdvance(label) / 2, y - 8), label
+        )
+        painter.drawText(QPointF(x + length + 10, y + 2), f"grid {self.grid_step():g} m")

@@ -1,0 +1,175 @@
+"""The cues panel: every loaded cue with its parameter form, Run, Run all, progress and
+Cancel. It only asks for runs (:attr:`CuesPanel.runRequested`); the window runs them off
+the GUI thread and reports back through :meth:`show_run` and :meth:`set_progress`."""
+
+from __future__ import annotations
+
+from PySide6.QtCore import Qt, Signal
+from PySide6.QtWidgets import (
+    QHBoxLayout,
+    QLabel,
+    QProgressBar,
+    QPushButton,
+    QSizePolicy,
+    QToolBox,
+    QVBoxLayout,
+    QWidget,
+)
+
+from floored.app.param_form import ParamForm
+from floored.app.workers import CueJob
+from floored.pipeline import CueRun
+from floored.registry import CueRecord, Registry
+
+
+class CuePage(QWidget):
+    """One cue: description, form, Defaults and Run, and what its last run did."""
+
+    def __init__(self, record: CueRecord, panel: CuesPanel):
+        super().__init__()
+        assert record.cue_class is not None
+        self.record = record
+        self.cue_class = record.cue_class
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(6, 4, 6, 6)
+        about = self.cue_class.description or f"{record.name} cue"
+        description = QLabel(
+            f"{about}<br><span style='color:#777'>{record.id} "
+            f"{record.version} · {record.origin}</span>"
+        )
+        description.setWordWrap(True)
+        description.setTextFormat(Qt.TextFormat.RichText)
+        layout.addWidget(description)
+        self.form = ParamForm(self.cue_class.all_params())
+        layout.addWidget(self.form)
+        row = QHBoxLayout()
+        self.defaults = QPushButton("Defaults")
+        self.defaults.setToolTip("Reset the parameters to the cue's defaults")
+        self.defaults.clicked.connect(self.form.reset)
+        self.run = QPushButton("Run")
+        self.run.setToolTip(f"Run {record.name} on the current map")
+        self.run.setObjectName(f"run_{record.id}")
+        self.run.clicked.connect(lambda: panel.request([self.job()]))
+        row.addWidget(self.defaults)
+        row.addStretch(1)
+        row.addWidget(self.run)
+        layout.addLayout(row)
+        self.result = QLabel("Not run yet")
+        self.result.setWordWrap(True)
+        self.result.setStyleSheet("color: #666")
+        layout.addWidget(self.result)
+        layout.addStretch(1)
+
+    def job(self) -> CueJob:
+        return CueJob(self.cue_class, self.form.values())
+
+
+class CuesPanel(QWidget):
+    """Every loaded cue of a registry."""
+
+    runRequested = Signal(list)
+    """A list of CueJob to run, in order."""
+    cancelRequested = Signal()
+
+    def __init__(self, registry: Registry, parent: QWidget | None = None):
+        super().__init__(parent)
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(4, 4, 4, 4)
+        self.toolbox = QToolBox()
+        self.pages: dict[str, CuePage] = {}
+        for record in registry.loaded():
+            page = CuePage(record, self)
+            self.pages[record.id] = page
+            self.toolbox.addItem(page, record.name)
+        if not self.pages:
+            empty = QLabel("No cues are loaded. See Plugins… for what failed to load.")
+            empty.setWordWrap(True)
+            self.toolbox.addItem(empty, "No cues")
+        layout.addWidget(self.toolbox, 1)
+        row = QHBoxLayout()
+        self.run_all = QPushButton("Run all")
+        self.run_all.setObjectName("run_all")
+        self.run_all.setToolTip("Run every cue in pipeline order (F5)")
+        self.run_all.clicked.connect(self.request_all)
+        self.run_all.setEnabled(bool(self.pages))
+        self.cancel = QPushButton("Cancel")
+        self.cancel.setEnabled(False)
+        self.cancel.clicked.connect(self.cancelRequested.emit)
+        row.addWidget(self.run_all, 1)
+        row.addWidget(self.cancel)
+        layout.addLayout(row)
+        self.progress = QProgressBar()
+        self.progress.setRange(0, 1000)
+        self.progress.setTextVisible(False)
+        self.progress.setFixedHeight(8)
+        layout.addWidget(self.progress)
+        self.status = QLabel("Ready")
+        self.status.setWordWrap(True)
+        self.status.setSizePolicy(QSizePolicy.Policy.Preferred, QSizePolicy.Policy.Minimum)
+        layout.addWidget(self.status)
+
+    # -- requests
+
+    def request(self, jobs: list[CueJob]) -> None:
+        self.runRequested.emit(jobs)
+
+    def request_all(self) -> None:
+        self.request([page.job() for page in self.pages.values()])
+
+    # -- reports
+
+    def set_running(self, running: bool, names: list[str] | None = None) -> None:
+        for page in self.pages.values():
+            page.run.setEnabled(not running)
+        self.run_all.setEnabled(not running and bool(self.pages))
+        self.cancel.setEnabled(running)
+        if running:
+            self.progress.setValue(0)
+            self.status.setStyleSheet("")
+            self.status.setText(f"Running {', '.join(names or [])}…")
+
+    def set_progress(self, fraction: float) -> None:
+        self.progress.setValue(int(round(1000 * fraction)))
+
+    def show_run(self, run: CueRun) -> None:
+        """Show one cue's result on its page (errors in red)."""
+        page = self.pages.get(run.cue_id)
+        text, colour = _describe(run)
+        if page is not None:
+            page.result.setText(text)
+            page.result.setStyleSheet(f"color: {colour}")
+            index = self.toolbox.indexOf(page)
+            suffix = " — error" if run.error else f" — {len(run.proposals)}"
+            self.toolbox.setItemText(index, page.record.name + suffix)
+        if run.error:
+            self.status.setText(f"{run.name}: {run.error}")
+            self.status.setStyleSheet("color: #b3261e")
+
+    def finish(self, runs: list[CueRun]) -> None:
+        self.set_running(False)
+        self.progress.setValue(1000)
+        errors = [r for r in runs if r.error]
+        canceled = any(r.canceled for r in runs)
+        total = sum(len(r.proposals) for r in runs)
+        if errors:
+            self.status.setText("; ".join(f"{r.name}: {r.error}" for r in errors))
+            self.status.setStyleSheet("color: #b3261e")
+        else:
+            self.status.setStyleSheet("")
+            self.status.setText(
+                ("Canceled. " if canceled else "")
+                + f"{total} proposal{'s' * (total != 1)} from {len(runs)} "
+                f"cue{'s' * (len(runs) != 1)}"
+            )
+
+
+def _describe(run: CueRun) -> tuple[str, str]:
+    if run.error:
+        return f"Failed: {run.error}", "#b3261e"
+    if run.canceled:
+        return "Canceled", "#8a6d00"
+    n = len(run.proposals)
+    text = f"{n} proposal{'s' * (n != 1)} in {run.seconds:.2f} s"
+    if run.skipped_rejected:
+        text += f" ({run.skipped_rejected} rejected before, not shown)"
+    return text, "#2e7d32" if n else "#666"

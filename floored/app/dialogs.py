@@ -1,0 +1,67 @@
+"""Every modal question the editor asks, in one place (tests replace these functions).
+
+Messages are one line of text, never a traceback.
+"""
+
+from __future__ import annotations
+
+from PySide6.QtWidgets import QFileDialog, QMessageBox, QWidget
+
+DOCUMENT_FILTER = "floored documents (*.floored.json *.json);;All files (*)"
+
+
+def error(parent: QWidget | None, title: str, text: str) -> None:
+    """Show an error."""
+    QMessageBox.critical(parent, title, text)
+
+
+def ask_save_changes(parent: QWidget | None, name: str) -> str:
+    """'save', 'discard' or 'cancel' for a document with unsaved changes."""
+    box = QMessageBox(
+        QMessageBox.Icon.Warning,
+        "Unsaved changes",
+        f"Save the changes to {name} before closing?",
+        QMessageBox.StandardButton.Save
+        | QMessageBox.StandardButton.Discard
+        | QMessageBox.StandardButton.Cancel,
+        parent,
+    )
+    box.setInformativeText("Your changes will be lost if you don't save them.")
+    box.setDefaultButton(QMessageBox.StandardButton.Save)
+    answer = box.exec()
+    return {
+        QMessageBox.StandardButton.Save: "save",
+        QMessageBox.StandardButton.Discard: "discard",
+    }.get(QMessageBox.StandardButton(answer), "cancel")
+
+
+def ask_restore(parent: QWidget | None, name: str, when: str) -> bool:
+    """Whether to restore a recovery copy left by a crash (False discards it)."""
+    answer = QMessageBox.question(
+        parent,
+        "Recover unsaved changes",
+        f"floored found unsaved changes to {name} from {when}, left when the editor "
+        "stopped unexpectedly.\n\nRestore them? (No discards the recovery copy.)",
+        QMessageBox.StandardButton.Yes | QMessageBox.StandardButton.No,
+        QMessageBox.StandardButton.Yes,
+    )
+    return answer == QMessageBox.StandardButton.Yes
+
+
+def open_path(parent: QWidget | None, folder: str) -> str | None:
+    """A document to open, or None."""
+    path, _ = QFileDialog.getOpenFileName(parent, "Open document", folder, DOCUMENT_FILTER)
+    return path or None
+
+
+def save_path(
+    parent: QWidget | None, title: str, suggested: str, filters: str = DOCUMENT_FILTER
+) -> str | None:
+    """Where to save, or None."""
+    path, _ = QFileDialog.getSaveFileName(parent, title, suggested, filters)
+    return path or None
+
+
+def info(parent: QWidget | None, title: str, text: str) -> None:
+    """Show a message."""
+    QMessageBox.information(parent, title, text)

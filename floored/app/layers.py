@@ -1,0 +1,270 @@
+"""The canvas scene: one root item per layer, rebuilt from the model.
+
+Three kinds of content: the data, which never changes while a document is open
+(samples, traces, truth); the map, rebuilt after every command (hallways, rooms,
+walls, landmark estimates, corners, labels); and the review overlay (proposals and the
+highlighted one). Scene coordinates are model metres, y up; the view flips them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from PySide6.QtCore import QObject, QRectF, Qt
+from PySide6.QtGui import QBrush, QPen
+from PySide6.QtWidgets import QGraphicsItem, QGraphicsPathItem, QGraphicsScene
+from shapely.geometry import Polygon as ShapelyPolygon
+from shapely.geometry.base import BaseGeometry
+
+from floored.app import style
+from floored.app.edit_items import EditSink, RoomItem, WallItem
+from floored.app.items import LabelItem, LayerRoot, MarkerItem
+from floored.app.paths import geometry_path, geometry_points, polyline_path, ring_path
+from floored.app.samples_item import SamplesItem
+from floored.cues.api import Proposal
+from floored.model import Document, FloorMap
+
+DETAIL_SCALE = 9.0
+"""Pixels per metre from which landmark and corner labels are shown."""
+
+
+@dataclass
+class ReviewMark:
+    """A proposal on the canvas, with its review state."""
+
+    proposal: Proposal
+    state: str
+
+
+class MapScene(QGraphicsScene):
+    """Every layer of one document."""
+
+    def __init__(self, parent: QObject | None = None) -> None:
+        super().__init__(parent)
+        self.roots: dict[str, LayerRoot] = {}
+        for layer in style.LAYERS:
+            root = LayerRoot(layer.key, layer.z)
+            self.addItem(root)
+            self.roots[layer.key] = root
+        self.detail = LayerRoot("detail", 0)
+        self.detail.setParentItem(self.roots["labels"])
+        self.highlight = LayerRoot("highlight", style.Z_HIGHLIGHT)
+        self.addItem(self.highlight)
+        self.counts: dict[str, int] = {layer.key: 0 for layer in style.LAYERS}
+        self.samples: SamplesItem | None = None
+        self._data_rect = QRectF()
+        self._map_rect = QRectF()
+
+    # -- building
+
+    def set_data(self, doc: Document) -> None:
+        """Draw what does not change while the document is open."""
+        for key in ("samples", "traces", "truth"):
+            self.roots[key].clear()
+        xs = [lm.samples.x for lm in doc.landmarks]
+        ys = [lm.samples.y for lm in doc.landmarks]
+        x = np.concatenate(xs) if xs else np.zeros(0)
+        y = np.concatenate(ys) if ys else np.zeros(0)
+        self.samples = SamplesItem(x, y, style.SAMPLES.stroke)
+        self.samples.setParentItem(self.roots["samples"])
+        self.counts["samples"] = len(x)
+        for t in doc.traces:
+            item = QGraphicsPathItem(polyline_path(t.points), self.roots["traces"])
+            pen = style.TRACES.pen()
+            if t.kind == "room":
+                pen.setStyle(Qt.PenStyle.DotLine)
+            item.setPen(pen)
+            item.setAcceptedMouseButtons(Qt.MouseButton.NoButton)
+            item.setToolTip(f"Trace {t.id} ({t.kind})")
+        self.counts["traces"] = len(doc.traces)
+        self.counts["truth"] = 0
+        if doc.truth is not None:
+            for area in [*doc.truth.hallways, *doc.truth.rooms]:
+                item = QGraphicsPathItem(ring_path(area.polygon), self.roots["truth"])
+                item.setPen(style.TRUTH.pen())
+                item.setAcceptedMouseButtons(Qt.MouseButton.NoButton)
+            for lm in doc.truth.landmarks:
+                marker = MarkerItem(
+                    (lm.x, lm.y), "plus", None, style.TRUTH.stroke, size=9, width=1.4
+                )
+                marker.setParentItem(self.roots["truth"])
+                marker.setToolTip(f"True position of {lm.id}")
+            self.counts["truth"] = len(doc.truth.hallways) + len(doc.truth.rooms)
+        self._data_rect = self.itemsBoundingRect()
+        self.cache_items()
+
+    def set_map(
+        self, fmap: FloorMap, editor: EditSink | None, kinds: dict[str, str] | None = None
+    ) -> None:
+        """Draw a floor plan; ``editor`` (None: read only) receives the edits;
+        ``kinds`` maps landmark ids to door, poster or other."""
+        kinds = kinds or {}
+        selected = self.selected_element()
+        for key in ("hallways", "rooms", "walls", "landmarks", "corners"):
+            self.roots[key].clear()
+        self.roots["labels"].clear()
+        self.detail = LayerRoot("detail", 0)
+        self.detail.setParentItem(self.roots["labels"])
+        for h in fmap.hallways:
+            item = QGraphicsPathItem(ring_path(h.polygon, h.holes), self.roots["hallways"])
+            item.setBrush(style.HALLWAYS.brush())
+            item.setPen(style.HALLWAYS.pen())
+            item.setAcceptedMouseButtons(Qt.MouseButton.NoButton)
+            item.setToolTip(f"Hallway {h.id}")
+        for r in fmap.rooms:
+            RoomItem(r, editor).setParentItem(self.roots["rooms"])
+            self._room_label(r.id, r.polygon)
+        for w in fmap.walls:
+            WallItem(w, editor).setParentItem(self.roots["walls"])
+        for e in fmap.landmarks:
+            kind = kinds.get(e.id, "other")
+            symbol, colour = {
+                "door": ("square", style.DOOR),
+                "poster": ("diamond", style.POSTER),
+            }.get(kind, ("circle", style.OTHER))
+            marker = MarkerItem(
+                (e.x, e.y), symbol, colour, style.rgba(255, 255, 255), size=8, phi=e.phi, width=1.2
+            )
+            marker.setParentItem(self.roots["landmarks"])
+            marker.setToolTip(f"{kind.capitalize()} {e.id} at ({e.x:.2f}, {e.y:.2f}) m")
+            LabelItem(
+                e.id, (e.x, e.y), size=7.5, colour=style.rgba(90, 90, 100), offset=(7.0, -9.0)
+            ).setParentItem(self.detail)
+        for c in fmap.corners:
+            colour = {
+                "accepted": style.STATE_COLOURS["accepted"],
+                "rejected": style.STATE_COLOURS["rejected"],
+            }.get(c.status, style.STATE_COLOURS["proposed"])
+            symbol = "cross" if c.status == "rejected" else "circle"
+            marker = MarkerItem((c.x, c.y), symbol, colour, style.rgba(60, 60, 60), size=10)
+            marker.setParentItem(self.roots["corners"])
+            marker.setToolTip(f"Corner {c.id}: {c.angle_deg:.1f}° ({c.status})")
+            LabelItem(
+                f"{c.angle_deg:.0f}°",
+                (c.x, c.y),
+                size=8.0,
+                bold=True,
+                colour=colour.darker(160),
+                offset=(8.0, 11.0),
+            ).setParentItem(self.roots["labels"])
+        self.counts.update(
+            hallways=len(fmap.hallways),
+            rooms=len(fmap.rooms),
+            walls=len(fmap.walls),
+            landmarks=len(fmap.landmarks),
+            corners=len(fmap.corners),
+            labels=len(fmap.rooms),
+        )
+        self._map_rect = QRectF()
+        for key in ("hallways", "rooms", "walls"):
+            self._map_rect = self._map_rect.united(self.roots[key].childrenBoundingRect())
+        self.cache_items()
+        if selected is not None:
+            self.select_element(*selected)
+
+    def _room_label(self, room_id: str, polygon: np.ndarray) -> None:
+        poly = ShapelyPolygon(polygon)
+        point = poly.representative_point() if poly.is_valid else poly.centroid
+        at = (float(point.x), float(point.y))
+        LabelItem(room_id, at, size=9.5, bold=True, offset=(0.0, -6.0)).setParentItem(
+            self.roots["labels"]
+        )
+        LabelItem(
+            f"{abs(poly.area):.0f} m²",
+            at,
+            size=7.5,
+            colour=style.rgba(110, 100, 90),
+            offset=(0.0, 7.0),
+        ).setParentItem(self.roots["labels"])
+
+    def set_proposals(self, marks: list[ReviewMark]) -> None:
+        """Draw every listed proposal's geometry in the colour of its state."""
+        root = self.roots["proposals"]
+        root.clear()
+        for mark in marks:
+            colour = style.STATE_COLOURS[mark.state]
+            geom = mark.proposal.geometry
+            path = geometry_path(geom)
+            if not path.isEmpty():
+                item = QGraphicsPathItem(path, root)
+                pen = QPen(colour, 1.3 if mark.state == "pending" else 1.0)
+                pen.setCosmetic(True)
+                if mark.state == "pending":
+                    pen.setDashPattern([5.0, 3.0])
+                elif mark.state == "rejected":
+                    pen.setDashPattern([1.5, 3.0])
+                item.setPen(pen)
+                item.setAcceptedMouseButtons(Qt.MouseButton.NoButton)
+            for point in geometry_points(geom):
+                MarkerItem(point, "ring", None, colour, size=14, width=1.8).setParentItem(root)
+        self.counts["proposals"] = len(marks)
+        self.cache_items()
+
+    def set_highlight(self, geom: BaseGeometry | None) -> None:
+        """Outline one proposal's geometry strongly (None clears it)."""
+        self.highlight.clear()
+        if geom is None:
+            return
+        path = geometry_path(geom)
+        if not path.isEmpty():
+            item = QGraphicsPathItem(path, self.highlight)
+            pen = QPen(style.HIGHLIGHT, 3.0)
+            pen.setCosmetic(True)
+            item.setPen(pen)
+            item.setBrush(QBrush(style.HIGHLIGHT_FILL))
+            item.setAcceptedMouseButtons(Qt.MouseButton.NoButton)
+        for point in geometry_points(geom):
+            MarkerItem(
+                point, "ring", style.HIGHLIGHT_FILL, style.HIGHLIGHT, size=20, width=2.5
+            ).setParentItem(self.highlight)
+
+    # -- state
+
+    def cache_items(self) -> None:
+        """Cache every vector item as a device pixmap: a repaint blits instead of
+        re-rasterising antialiased paths and text (about 3x faster full frames)."""
+        mode = QGraphicsItem.CacheMode.DeviceCoordinateCache
+        for root in (*self.roots.values(), self.detail):
+            for item in root.childItems():
+                if not isinstance(item, SamplesItem | LayerRoot):
+                    item.setCacheMode(mode)
+
+    def set_layer_visible(self, key: str, visible: bool) -> None:
+        self.roots[key].setVisible(visible)
+
+    def set_scale(self, pixels_per_metre: float) -> None:
+        """Show fine labels only when zoomed in enough to read them."""
+        self.detail.setVisible(pixels_per_metre >= DETAIL_SCALE)
+
+    def content_rect(self) -> QRectF:
+        """What 'fit' frames: the map and the data."""
+        rect = self._map_rect.united(self._data_rect)
+        return rect if not rect.isEmpty() else QRectF(-10, -10, 20, 20)
+
+    def selected_element(self) -> tuple[str, str] | None:
+        """("room" | "wall", id) of the selected map element, if any."""
+        for item in self.selectedItems():
+            if isinstance(item, RoomItem):
+                return ("room", item.room_id)
+            if isinstance(item, WallItem):
+                return ("wall", item.wall_id)
+        return None
+
+    def select_element(self, kind: str, ident: str) -> bool:
+        """Select the room or wall with this id; False when there is none."""
+        self.clearSelection()
+        root = self.roots["rooms" if kind == "room" else "walls"]
+        for item in root.childItems():
+            if getattr(item, "room_id" if kind == "room" else "wall_id", None) == ident:
+                item.setSelected(True)
+                return True
+        return False
+
+    def element_item(self, kind: str, ident: str) -> QGraphicsItem | None:
+        """The canvas item of a room or wall."""
+        root = self.roots["rooms" if kind == "room" else "walls"]
+        for item in root.childItems():
+            if getattr(item, "room_id" if kind == "room" else "wall_id", None) == ident:
+                return item
+        return None

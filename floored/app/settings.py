@@ -1,0 +1,122 @@
+"""Where the editor keeps its settings and recovery copies.
+
+Everything goes through :class:`Settings` (an INI-format QSettings) and
+:func:`data_dir`, so that tests and benchmarks can move both to a temporary folder with
+:func:`use_directory` and never touch the user's own.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from PySide6.QtCore import QByteArray, QCoreApplication, QSettings, QStandardPaths
+
+ORGANIZATION = "floored"
+APPLICATION = "floored"
+MAX_RECENT = 10
+
+_data_override: Path | None = None
+
+
+def set_identity() -> None:
+    """Name the application, which QSettings and QStandardPaths use for their paths."""
+    QCoreApplication.setOrganizationName(ORGANIZATION)
+    QCoreApplication.setApplicationName(APPLICATION)
+
+
+def use_directory(folder: str | Path) -> None:
+    """Keep settings and application data under ``folder`` (for tests and benchmarks)."""
+    global _data_override
+    folder = Path(folder)
+    QSettings.setDefaultFormat(QSettings.Format.IniFormat)
+    QSettings.setPath(
+        QSettings.Format.IniFormat, QSettings.Scope.UserScope, str(folder / "settings")
+    )
+    _data_override = folder / "data"
+
+
+def data_dir() -> Path:
+    """The application data folder (QStandardPaths AppDataLocation unless moved)."""
+    if _data_override is not None:
+        return _data_override
+    location = QStandardPaths.writableLocation(QStandardPaths.StandardLocation.AppDataLocation)
+    return Path(location or Path.home() / ".floored")
+
+
+class Settings:
+    """Typed access to the editor's QSettings: recent files, layout, layers, folders."""
+
+    def __init__(self) -> None:
+        self.qsettings = QSettings(
+            QSettings.Format.IniFormat, QSettings.Scope.UserScope, ORGANIZATION, APPLICATION
+        )
+
+    # -- recent files
+
+    def recent_files(self) -> list[str]:
+        """Recently opened documents, newest first."""
+        value = self.qsettings.value("files/recent", [])
+        if isinstance(value, str):
+            value = [value] if value else []
+        return [str(v) for v in (value or [])]
+
+    def add_recent(self, path: str | Path) -> None:
+        """Put ``path`` first in the recent files."""
+        path = str(Path(path).resolve())
+        items = [p for p in self.recent_files() if p != path]
+        self.qsettings.setValue("files/recent", [path, *items][:MAX_RECENT])
+
+    def remove_recent(self, path: str) -> None:
+        """Forget ``path`` (e.g. it no longer opens)."""
+        self.qsettings.setValue("files/recent", [p for p in self.recent_files() if p != path])
+
+    def last_dir(self) -> str:
+        """The folder of the last file dialog."""
+        return str(self.qsettings.value("files/last_dir", str(Path.home())))
+
+    def set_last_dir(self, folder: str | Path) -> None:
+        self.qsettings.setValue("files/last_dir", str(folder))
+
+    # -- window layout
+
+    def window_state(self) -> tuple[QByteArray | None, QByteArray | None]:
+        """The saved (geometry, dock state) of the main window, when there are any."""
+        geometry = self.qsettings.value("window/geometry")
+        state = self.qsettings.value("window/state")
+        return (
+            geometry if isinstance(geometry, QByteArray) else None,
+            state if isinstance(state, QByteArray) else None,
+        )
+
+    def set_window_state(self, geometry: QByteArray, state: QByteArray) -> None:
+        self.qsettings.setValue("window/geometry", geometry)
+        self.qsettings.setValue("window/state", state)
+
+    # -- layers and review
+
+    def layer_visible(self, key: str, default: bool) -> bool:
+        """Whether a canvas layer was left visible."""
+        return _as_bool(self.qsettings.value(f"layers/{key}", default))
+
+    def set_layer_visible(self, key: str, visible: bool) -> None:
+        self.qsettings.setValue(f"layers/{key}", visible)
+
+    def accept_threshold(self) -> float:
+        """The confidence of 'Accept all above'."""
+        try:
+            return float(self.qsettings.value("review/accept_threshold", 0.8))
+        except (TypeError, ValueError):
+            return 0.8
+
+    def set_accept_threshold(self, value: float) -> None:
+        self.qsettings.setValue("review/accept_threshold", float(value))
+
+    def sync(self) -> None:
+        """Write pending changes to disk."""
+        self.qsettings.sync()
+
+
+def _as_bool(value: object) -> bool:
+    if isinstance(value, str):
+        return value.lower() in ("1", "true", "yes", "on")
+    return bool(value)

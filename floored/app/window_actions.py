@@ -1,0 +1,221 @@
+"""The main window's actions (with shortcuts, icons and tooltips), menus and toolbar.
+
+One QAction per command, shared by its menu entry, its toolbar button and its shortcut.
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Callable
+from typing import TYPE_CHECKING
+
+from PySide6.QtCore import Qt
+from PySide6.QtGui import QAction, QActionGroup, QKeySequence
+from PySide6.QtWidgets import QToolBar
+
+from floored.app.icons import icon
+
+if TYPE_CHECKING:
+    from floored.app.main_window import MainWindow
+
+SHORTCUTS = (
+    ("A", "accept the selected proposal"),
+    ("R", "reject it"),
+    ("N / Down", "next proposal"),
+    ("P / Up", "previous proposal"),
+    ("Shift+A", "accept all above the confidence"),
+    ("F5", "run all cues"),
+    ("F / Home", "fit the floor"),
+    ("Wheel", "zoom about the cursor"),
+    ("Middle or right drag, Space+drag", "pan"),
+    ("B", "before / after"),
+    ("Drag a room", "move it; grips move a vertex; the round grip rotates"),
+    ("Delete", "delete the selected room or wall"),
+    ("Ctrl+Z / Ctrl+Shift+Z", "undo / redo"),
+)
+
+
+def _action(
+    w: MainWindow,
+    text: str,
+    slot: Callable[[], object],
+    shortcut: str | QKeySequence | QKeySequence.StandardKey | list | None = None,
+    icon_name: str | None = None,
+    tip: str | None = None,
+) -> QAction:
+    action = QAction(text, w)
+    if icon_name:
+        action.setIcon(icon(icon_name))
+    if isinstance(shortcut, list):
+        action.setShortcuts(shortcut)
+    elif shortcut is not None:
+        action.setShortcut(shortcut)
+    if tip or shortcut:
+        keys = action.shortcut().toString(QKeySequence.SequenceFormat.NativeText)
+        action.setToolTip(f"{tip or text.replace('…', '')}" + (f" ({keys})" if keys else ""))
+    action.triggered.connect(lambda _=False: slot())
+    w.addAction(action)
+    return action
+
+
+def build_actions(w: MainWindow) -> None:
+    """Every action of the window, with its shortcut, icon and tooltip."""
+    a = functools.partial(_action, w)
+    w.act_open = a("&Open…", w.files.open_dialog, QKeySequence.StandardKey.Open, "open")
+    w.act_sample = a("Open &sample floor", w.open_sample)
+    w.act_save = a("&Save", w.files.save, QKeySequence.StandardKey.Save, "save")
+    w.act_save_as = a("Save &As…", w.files.save_as, QKeySequence("Ctrl+Shift+S"))
+    w.act_quit = a("&Quit", w.close, QKeySequence.StandardKey.Quit)
+    w.act_undo = w.session.stack.createUndoAction(w, "&Undo")
+    w.act_undo.setShortcut(QKeySequence.StandardKey.Undo)
+    w.act_undo.setIcon(icon("undo"))
+    w.act_redo = w.session.stack.createRedoAction(w, "&Redo")
+    w.act_redo.setShortcuts([QKeySequence("Ctrl+Shift+Z"), QKeySequence("Ctrl+Y")])
+    w.act_redo.setIcon(icon("redo"))
+    for action in (w.act_undo, w.act_redo):
+        w.addAction(action)
+    w.act_delete = a(
+        "&Delete",
+        w.delete_selected,
+        QKeySequence.StandardKey.Delete,
+        tip="Delete the selected room or wall",
+    )
+    w.act_deselect = a("Select &none", w.scene.clearSelection, QKeySequence("Esc"))
+    w.act_fit = a(
+        "&Fit floor",
+        w.fit,
+        [QKeySequence("F"), QKeySequence("Home")],
+        "fit",
+        tip="Fit the floor in the view",
+    )
+    w.act_zoom_in = a(
+        "Zoom &in",
+        lambda: w.canvas.zoom_by(1.25),
+        [QKeySequence.StandardKey.ZoomIn, QKeySequence("Ctrl+=")],
+        "zoom-in",
+    )
+    w.act_zoom_out = a(
+        "Zoom &out", lambda: w.canvas.zoom_by(0.8), QKeySequence.StandardKey.ZoomOut, "zoom-out"
+    )
+    w.act_before = a(
+        "&Before: uncorrected map",
+        lambda: w.set_before(True),
+        tip="Show the map the data implies before any cue",
+    )
+    w.act_after = a(
+        "&After: current map", lambda: w.set_before(False), tip="Show the current, edited map"
+    )
+    group = QActionGroup(w)
+    for action in (w.act_before, w.act_after):
+        action.setCheckable(True)
+        group.addAction(action)
+    w.act_after.setChecked(True)
+    w.act_toggle_before = a(
+        "Toggle before / after", lambda: w.set_before(not w.show_before), QKeySequence("B")
+    )
+    w.act_run_all = a(
+        "Run &all cues",
+        w.cues_panel.request_all,
+        QKeySequence("F5"),
+        "run",
+        tip="Run every cue in pipeline order",
+    )
+    w.act_cancel = a("&Cancel run", w.runner.cancel, None, "stop", tip="Cancel the running cue")
+    w.act_cancel.setEnabled(False)
+    w.act_accept = a(
+        "&Accept",
+        w.proposals_panel.accept_current,
+        QKeySequence("A"),
+        "accept",
+        tip="Accept the selected proposal",
+    )
+    w.act_reject = a(
+        "&Reject",
+        w.proposals_panel.reject_current,
+        QKeySequence("R"),
+        "reject",
+        tip="Reject the selected proposal",
+    )
+    w.act_next = a("&Next proposal", w.proposals_panel.next, QKeySequence("N"))
+    w.act_previous = a("&Previous proposal", w.proposals_panel.previous, QKeySequence("P"))
+    w.act_accept_all = a(
+        "Accept all &above…", w.proposals_panel.accept_all, QKeySequence("Shift+A")
+    )
+    w.act_plugins = a("&Plugins…", w.show_plugins)
+    w.act_shortcuts = a("&Keyboard shortcuts", w.show_shortcuts)
+    w.act_about = a("&About floored", w.show_about)
+
+
+def build_menus(w: MainWindow) -> None:
+    """File, Edit, View, Review, Plugins and Help."""
+    bar = w.menuBar()
+    m = bar.addMenu("&File")
+    m.addActions([w.act_open, w.act_sample])
+    w.recent_menu = m.addMenu("Open &Recent")
+    m.addSeparator()
+    m.addActions([w.act_save, w.act_save_as])
+    m.addSeparator()
+    w.export_menu = m.addMenu("&Export")
+    w.exports.fill(w.export_menu)
+    m.addSeparator()
+    m.addAction(w.act_quit)
+    m = bar.addMenu("&Edit")
+    m.addActions([w.act_undo, w.act_redo])
+    m.addSeparator()
+    m.addActions([w.act_delete, w.act_deselect])
+    m = bar.addMenu("&View")
+    m.addActions([w.act_fit, w.act_zoom_in, w.act_zoom_out])
+    m.addSeparator()
+    m.addActions([w.act_before, w.act_after, w.act_toggle_before])
+    m.addSeparator()
+    panels = m.addMenu("&Panels")
+    for dock in w.docks.values():
+        panels.addAction(dock.toggleViewAction())
+    m = bar.addMenu("&Review")
+    m.addActions([w.act_run_all, w.act_cancel])
+    m.addSeparator()
+    m.addActions([w.act_accept, w.act_reject, w.act_accept_all])
+    m.addSeparator()
+    m.addActions([w.act_next, w.act_previous])
+    m = bar.addMenu("&Plugins")
+    m.addAction(w.act_plugins)
+    m = bar.addMenu("&Help")
+    m.addActions([w.act_shortcuts, w.act_about])
+    w._fill_recent()
+
+
+def build_toolbar(w: MainWindow) -> None:
+    """The main toolbar: files, undo, view, before/after, cues, review."""
+    bar = QToolBar("Main toolbar", w)
+    bar.setObjectName("toolbar-main")
+    bar.setMovable(False)
+    bar.setToolButtonStyle(Qt.ToolButtonStyle.ToolButtonTextBesideIcon)
+    bar.setIconSize(bar.iconSize().scaled(20, 20, Qt.AspectRatioMode.KeepAspectRatio))
+    for action in (w.act_open, w.act_save):
+        bar.addAction(action)
+    bar.addSeparator()
+    bar.addActions([w.act_undo, w.act_redo])
+    bar.addSeparator()
+    bar.addActions([w.act_fit, w.act_zoom_in, w.act_zoom_out])
+    bar.addSeparator()
+    w.act_before.setText("Before")
+    w.act_after.setText("After")
+    bar.addActions([w.act_before, w.act_after])
+    bar.addSeparator()
+    bar.addActions([w.act_run_all, w.act_cancel])
+    bar.addSeparator()
+    bar.addActions([w.act_accept, w.act_reject])
+    for action in (
+        w.act_open,
+        w.act_save,
+        w.act_undo,
+        w.act_redo,
+        w.act_zoom_in,
+        w.act_zoom_out,
+        w.act_cancel,
+    ):
+        button = bar.widgetForAction(action)
+        if button is not None:
+            button.setToolButtonStyle(Qt.ToolButtonStyle.ToolButtonIconOnly)
+    w.addToolBar(bar)
+    w.toolbar = bar
