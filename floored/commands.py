@@ -11,7 +11,6 @@ is exact by construction, and an edit is written as a plain function on a plan.
 
 from __future__ import annotations
 
-import copy
 from abc import ABC, abstractmethod
 from collections.abc import Callable
 
@@ -47,12 +46,12 @@ class MapCommand(Command):
 
     def do(self, doc: Document) -> None:
         if self._after is not None:  # redo: the same result as the first time
-            self._before, doc.map = doc.map, copy.deepcopy(self._after)
+            self._before, doc.map = doc.map, self._after.clone()
             return
         self._before = doc.map
-        plan = copy.deepcopy(doc.map) if doc.map is not None else build_uncorrected_map(doc)
+        plan = doc.map.clone() if doc.map is not None else build_uncorrected_map(doc)
         self._edit(plan)
-        self._after = copy.deepcopy(plan)
+        self._after = plan.clone()
         doc.map = plan
 
     def undo(self, doc: Document) -> None:

@@ -58,3 +58,18 @@ def test_listener_hears_every_change(doc_dict):
     history.undo()
     history.redo()
     assert len(calls) == 3
+
+
+def test_plan_clone_is_deep_and_equal(doc_dict):
+    from floored.io.native import map_to_dict
+    from floored.mapping import build_uncorrected_map
+
+    plan = build_uncorrected_map(parse_document(doc_dict))
+    plan.extra["notes"] = {"k": [1]}
+    twin = plan.clone()
+    assert map_to_dict(twin) == map_to_dict(plan)
+    twin.rooms[0].polygon[0, 0] += 1.0
+    twin.walls[0].landmarks.append("X")
+    twin.extra["notes"]["k"].append(2)
+    assert map_to_dict(twin) != map_to_dict(plan)
+    assert plan.extra["notes"] == {"k": [1]} and "X" not in plan.walls[0].landmarks

@@ -28,11 +28,22 @@ class Document:
     extra: dict[str, Any] = field(default_factory=dict)
 
     def landmark(self, landmark_id: str) -> Landmark:
-        """The landmark with this id (KeyError when there is none)."""
-        for lm in self.landmarks:
-            if lm.id == landmark_id:
-                return lm
-        raise KeyError(landmark_id)
+        """The landmark with this id (KeyError when there is none).
+
+        Looked up in an index that is rebuilt whenever the landmark list is not the one it
+        was built from (another list, another length, or an entry whose id changed), so
+        the cues' many look-ups on floors of thousands of landmarks stay cheap.
+        """
+        index = self.__dict__.get("_index")
+        lm = index[1].get(landmark_id) if index and index[0] == (id(self.landmarks),
+                                                                    len(self.landmarks)) else None
+        if lm is None or lm.id != landmark_id:
+            index = ((id(self.landmarks), len(self.landmarks)), self.landmark_index())
+            self.__dict__["_index"] = index
+            lm = index[1].get(landmark_id)
+        if lm is None:
+            raise KeyError(landmark_id)
+        return lm
 
     def landmark_index(self) -> dict[str, Landmark]:
         """Landmarks by id."""

@@ -6,6 +6,7 @@ so that loading and saving a document never drops data (FORMAT.md section 1).
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -136,6 +137,49 @@ class FloorMap:
     corners: list[Corner] = field(default_factory=list)
     source: str = "uncorrected"
     extra: Extra = field(default_factory=dict)
+
+    def clone(self) -> FloorMap:
+        """A deep copy, element by element: the undo history copies the plan at every
+        step, and ``copy.deepcopy`` of many small dataclasses is ten times slower."""
+
+        def ex(e: Extra) -> Extra:
+            return copy.deepcopy(e) if e else {}
+
+        return FloorMap(
+            walls=[Wall(w.id, w.a, w.b, list(w.landmarks), ex(w.extra)) for w in self.walls],
+            hallways=[
+                Hallway(
+                    h.id,
+                    h.polygon.copy(),
+                    list(h.walls),
+                    [r.copy() for r in h.holes],
+                    h.axis,
+                    h.width,
+                    ex(h.extra),
+                )
+                for h in self.hallways
+            ],
+            rooms=[
+                Room(
+                    r.id,
+                    r.polygon.copy(),
+                    r.shape,
+                    r.door,
+                    Circle(r.circle.cx, r.circle.cy, r.circle.r) if r.circle else None,
+                    ex(r.extra),
+                )
+                for r in self.rooms
+            ],
+            landmarks=[
+                LandmarkEstimate(e.id, e.x, e.y, e.phi, ex(e.extra)) for e in self.landmarks
+            ],
+            corners=[
+                Corner(c.id, c.x, c.y, c.angle_deg, c.status, list(c.hallways), ex(c.extra))
+                for c in self.corners
+            ],
+            source=self.source,
+            extra=ex(self.extra),
+        )
 
 
 @dataclass

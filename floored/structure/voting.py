@@ -71,7 +71,7 @@ def accumulate(
     smooth_deg: float = 0.5,
 ) -> Accumulator:
     """Cast the votes of a group of samples for the orientations ``thetas``."""
-    x, y, phi, w = (np.asarray(a, dtype=np.float64) for a in (x, y, phi, weight))
+    x, y, phi, w = _capped(*(np.asarray(a, dtype=np.float64) for a in (x, y, phi, weight)))
     cx, cy = float(np.average(x, weights=w)), float(np.average(y, weights=w))
     x, y = x - cx, y - cy
     delta = angle_diff_pi(phi[None, :], thetas[:, None])  # (n_theta, n)
@@ -87,18 +87,38 @@ def accumulate(
     d_max = float(np.max(np.abs(d[votes > 1e-6]))) if (votes > 1e-6).any() else 1.0
     n_rho = int(np.ceil(2 * d_max / bin_m)) + 3
     rho_index = np.clip(np.round((d + d_max) / bin_m).astype(int) + 1, 0, n_rho - 1)
-    acc = np.zeros((len(thetas), n_rho))
-    rows = np.broadcast_to(np.arange(len(thetas))[:, None], rho_index.shape)
-    np.add.at(acc, (rows.ravel(), rho_index.ravel()), votes.ravel())
+    flat = (np.arange(len(thetas))[:, None] * n_rho + rho_index).ravel()
+    acc = np.bincount(flat, weights=votes.ravel(), minlength=len(thetas) * n_rho)
+    acc = acc.reshape(len(thetas), n_rho)
+    step_deg = float(np.degrees(thetas[1] - thetas[0])) if len(thetas) > 1 else bin_deg
     if smooth_m > 0 or smooth_deg > 0:
         acc = cv2.GaussianBlur(
             acc,
             (0, 0),
             sigmaX=max(smooth_m / bin_m, 0.3),
-            sigmaY=max(smooth_deg / bin_deg, 0.3),
+            sigmaY=max(smooth_deg / step_deg, 0.3),
             borderType=cv2.BORDER_CONSTANT,
         )
     return Accumulator(acc, thetas, d_max, bin_m, np.array([cx, cy]))
+
+
+MAX_VOTERS = 20_000
+"""Samples of one vote at most: a larger group is resampled by weight (deterministically),
+which keeps the vote's density and bounds the time on floors of thousands of landmarks."""
+
+
+def _capped(
+    x: np.ndarray, y: np.ndarray, phi: np.ndarray, w: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    if len(x) <= MAX_VOTERS:
+        return x, y, phi, w
+    keep = np.random.default_rng(0).choice(len(x), MAX_VOTERS, replace=False, p=w / w.sum())
+    return x[keep], y[keep], phi[keep], np.full(MAX_VOTERS, w.sum() / MAX_VOTERS)
+
+
+COARSE_STEPS = 5
+"""The orientation search first steps 5 bins at a time, then refines +-5 bins around the
+best: the same peak for a smooth accumulator, at a fraction of the rows."""
 
 
 def theta_grid(phi0: float, window_deg: float, bin_deg: float) -> np.ndarray:
@@ -149,12 +169,25 @@ def vote_line(
     smooth_deg: float = 0.5,
 ) -> Vote:
     """Vote for the wall line of a group of samples whose orientations are near ``phi0``."""
+    coarse = accumulate(
+        x,
+        y,
+        phi,
+        weight,
+        theta_grid(phi0, window_deg, bin_deg * COARSE_STEPS),
+        spread_deg=spread_deg,
+        bin_deg=bin_deg,
+        bin_m=bin_m,
+        smooth_m=smooth_m,
+        smooth_deg=smooth_deg,
+    )
+    i0 = int(np.unravel_index(int(np.argmax(coarse.acc)), coarse.acc.shape)[0])
     a = accumulate(
         x,
         y,
         phi,
         weight,
-        theta_grid(phi0, window_deg, bin_deg),
+        theta_grid(float(coarse.thetas[i0]), bin_deg * COARSE_STEPS, bin_deg),
         spread_deg=spread_deg,
         bin_deg=bin_deg,
         bin_m=bin_m,
@@ -185,25 +218,10 @@ def vote_parallel(
     is the one where the walls' best lines together gather the most votes, and each wall
     then takes its best offset at that orientation. Parallelism is imposed in the vote
     instead of averaging two separately fitted orientations afterwards."""
-    thetas = theta_grid(phi0, window_deg, bin_deg)
-    accs = [
-        accumulate(
-            *g,
-            thetas,
-            spread_deg=spread_deg,
-            bin_deg=bin_deg,
-            bin_m=bin_m,
-            smooth_m=smooth_m,
-            smooth_deg=smooth_deg,
-        )
-        for g in groups
-    ]
-    # Each wall's profile is normalised to its peak and weighted by its landmarks (each
-    # landmark's weights sum to one, so a wall's total vote is its landmark count).
-    score = sum(
-        a.acc.max(axis=1) / max(a.acc.max(), 1e-12) * float(g[3].sum())
-        for a, g in zip(accs, groups, strict=True)
-    )
+    coarse = theta_grid(phi0, window_deg, bin_deg * COARSE_STEPS)
+    score = _parallel_score(groups, coarse, spread_deg, bin_deg, bin_m, smooth_m, smooth_deg)[0]
+    thetas = theta_grid(float(coarse[int(np.argmax(score))]), bin_deg * COARSE_STEPS, bin_deg)
+    score, accs = _parallel_score(groups, thetas, spread_deg, bin_deg, bin_m, smooth_m, smooth_deg)
     i = int(np.argmax(score))
     di = _subbin(np.asarray(score)[:, None].repeat(3, axis=1), i, 1)[0]
     votes = []
@@ -216,6 +234,38 @@ def vote_parallel(
         )
         votes.append(Vote(line=line, support=support, samples=len(x), supporting_samples=n))
     return votes
+
+
+def _parallel_score(
+    groups: list[tuple[np.ndarray, ...]],
+    thetas: np.ndarray,
+    spread_deg: float,
+    bin_deg: float,
+    bin_m: float,
+    smooth_m: float,
+    smooth_deg: float,
+) -> tuple[np.ndarray, list[Accumulator]]:
+    """For each orientation, how strongly the walls' best lines there are supported
+    together, and the walls' accumulators. Each wall's profile is normalised to its peak
+    and weighted by its landmarks (each landmark's weights sum to one, so a wall's total
+    vote is its landmark count)."""
+    accs = [
+        accumulate(
+            *g,
+            thetas,
+            spread_deg=spread_deg,
+            bin_deg=bin_deg,
+            bin_m=bin_m,
+            smooth_m=smooth_m,
+            smooth_deg=smooth_deg,
+        )
+        for g in groups
+    ]
+    score = sum(
+        a.acc.max(axis=1) / max(a.acc.max(), 1e-12) * float(g[3].sum())
+        for a, g in zip(accs, groups, strict=True)
+    )
+    return np.asarray(score), accs
 
 
 def _subbin(acc: np.ndarray, i: int, j: int) -> tuple[float, float]:
