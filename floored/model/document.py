@@ -35,8 +35,11 @@ class Document:
         the cues' many look-ups on floors of thousands of landmarks stay cheap.
         """
         index = self.__dict__.get("_index")
-        lm = index[1].get(landmark_id) if index and index[0] == (id(self.landmarks),
-                                                                    len(self.landmarks)) else None
+        lm = (
+            index[1].get(landmark_id)
+            if index and index[0] == (id(self.landmarks), len(self.landmarks))
+            else None
+        )
         if lm is None or lm.id != landmark_id:
             index = ((id(self.landmarks), len(self.landmarks)), self.landmark_index())
             self.__dict__["_index"] = index

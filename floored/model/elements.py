@@ -141,12 +141,12 @@ class FloorMap:
     def clone(self) -> FloorMap:
         """A deep copy, element by element: the undo history copies the plan at every
         step, and ``copy.deepcopy`` of many small dataclasses is ten times slower."""
-
-        def ex(e: Extra) -> Extra:
-            return copy.deepcopy(e) if e else {}
-
+        dc = copy.deepcopy
         return FloorMap(
-            walls=[Wall(w.id, w.a, w.b, list(w.landmarks), ex(w.extra)) for w in self.walls],
+            walls=[
+                Wall(w.id, w.a, w.b, list(w.landmarks), dc(w.extra) if w.extra else {})
+                for w in self.walls
+            ],
             hallways=[
                 Hallway(
                     h.id,
@@ -155,7 +155,7 @@ class FloorMap:
                     [r.copy() for r in h.holes],
                     h.axis,
                     h.width,
-                    ex(h.extra),
+                    dc(h.extra) if h.extra else {},
                 )
                 for h in self.hallways
             ],
@@ -166,19 +166,28 @@ class FloorMap:
                     r.shape,
                     r.door,
                     Circle(r.circle.cx, r.circle.cy, r.circle.r) if r.circle else None,
-                    ex(r.extra),
+                    dc(r.extra) if r.extra else {},
                 )
                 for r in self.rooms
             ],
             landmarks=[
-                LandmarkEstimate(e.id, e.x, e.y, e.phi, ex(e.extra)) for e in self.landmarks
+                LandmarkEstimate(e.id, e.x, e.y, e.phi, dc(e.extra) if e.extra else {})
+                for e in self.landmarks
             ],
             corners=[
-                Corner(c.id, c.x, c.y, c.angle_deg, c.status, list(c.hallways), ex(c.extra))
+                Corner(
+                    c.id,
+                    c.x,
+                    c.y,
+                    c.angle_deg,
+                    c.status,
+                    list(c.hallways),
+                    dc(c.extra) if c.extra else {},
+                )
                 for c in self.corners
             ],
             source=self.source,
-            extra=ex(self.extra),
+            extra=dc(self.extra) if self.extra else {},
         )
 
 

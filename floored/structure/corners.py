@@ -56,27 +56,36 @@ def hallway_line(h: Hallway) -> tuple[Line, float, float]:
 def find_corners(
     plan: FloorMap, reach: float = 3.0, min_angle_deg: float = 20.0
 ) -> list[CornerFit]:
-    """Every pair of straight hallways whose centrelines cross within ``reach`` of both."""
+    """Every pair of straight hallways whose centrelines cross within ``reach`` of both
+    (all pairs at once with numpy: squaring asks again after every accepted corner)."""
     straight = [h for h in plan.hallways if h.straight]
+    if len(straight) < 2:
+        return []
+    lines = [hallway_line(h) for h in straight]
+    phi = np.array([ln.phi for ln, _, _ in lines])
+    d = np.array([ln.d for ln, _, _ in lines])
+    s0 = np.array([a for _, a, _ in lines])
+    s1 = np.array([b for _, _, b in lines])
+    half = np.array([(h.width or 0.0) / 2 for h in straight])
+    i, k = np.triu_indices(len(straight), 1)
+    nx, ny = -np.sin(phi), np.cos(phi)
+    det = nx[i] * ny[k] - ny[i] * nx[k]
+    ok = (np.abs(angle_diff_pi(phi[i], phi[k])) >= np.radians(min_angle_deg)) & (np.abs(det) > 1e-9)
+    i, k, det = i[ok], k[ok], det[ok]
+    x = (d[i] * ny[k] - ny[i] * d[k]) / det
+    y = (nx[i] * d[k] - nx[k] * d[i]) / det
+    sa = x * np.cos(phi[i]) + y * np.sin(phi[i])
+    sb = x * np.cos(phi[k]) + y * np.sin(phi[k])
+    ra, rb = reach + half[k], reach + half[i]
+    meet = (s0[i] - ra <= sa) & (sa <= s1[i] + ra) & (s0[k] - rb <= sb) & (sb <= s1[k] + rb)
     found = []
-    for i, a in enumerate(straight):
-        la, a0, a1 = hallway_line(a)
-        for b in straight[i + 1 :]:
-            lb, b0, b1 = hallway_line(b)
-            if abs(angle_diff_pi(la.phi, lb.phi)) < np.radians(min_angle_deg):
-                continue
-            x = la.intersect(lb)
-            if x is None:
-                continue
-            sa, sb = float(along(*x, la.phi)), float(along(*x, lb.phi))
-            ra = reach + (b.width or 0) / 2
-            rb = reach + (a.width or 0) / 2
-            if not (a0 - ra <= sa <= a1 + ra and b0 - rb <= sb <= b1 + rb):
-                continue
-            arm_a = direction(la.phi) * (1 if a1 - sa >= sa - a0 else -1)
-            arm_b = direction(lb.phi) * (1 if b1 - sb >= sb - b0 else -1)
-            angle = float(np.degrees(np.arccos(np.clip(arm_a @ arm_b, -1, 1))))
-            found.append(CornerFit(a.id, b.id, np.asarray(x), angle))
+    for a_, b_, xa, ya, pa, pb in zip(
+        i[meet], k[meet], x[meet], y[meet], sa[meet], sb[meet], strict=True
+    ):
+        arm_a = direction(phi[a_]) * (1 if s1[a_] - pa >= pa - s0[a_] else -1)
+        arm_b = direction(phi[b_]) * (1 if s1[b_] - pb >= pb - s0[b_] else -1)
+        angle = float(np.degrees(np.arccos(np.clip(arm_a @ arm_b, -1, 1))))
+        found.append(CornerFit(straight[a_].id, straight[b_].id, np.array([xa, ya]), angle))
     return found
 
 

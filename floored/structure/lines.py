@@ -65,7 +65,9 @@ class Line:
 
     def intersect(self, other: Line) -> np.ndarray | None:
         """Where two lines cross (None when parallel within 1e-9)."""
-        a = np.array([normal(self.phi), normal(other.phi)])
-        if abs(np.linalg.det(a)) < 1e-9:
+        # Solve n1 . p = d1, n2 . p = d2 (Cramer's rule; a 2 x 2 is not worth LAPACK).
+        (a, b), (c, e) = normal(self.phi), normal(other.phi)
+        det = a * e - b * c
+        if abs(det) < 1e-9:
             return None
-        return np.linalg.solve(a, np.array([self.d, other.d]))
+        return np.array([(self.d * e - b * other.d) / det, (a * other.d - c * self.d) / det])
