@@ -10,13 +10,13 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from shapely.geometry import LineString
+from shapely.geometry import LineString, Point
 
 from floored.commands import MapCommand
 from floored.cues import Cue, Feedback, Param, Proposal
 from floored.model import Document, FloorMap, Hallway
 from floored.structure.hallways import HallwayFit, HallwayParams, build_hallways
-from floored.structure.lines import Line
+from floored.structure.lines import Line, angle_diff_pi, offsets
 from floored.structure.plan_edits import (
     carve_trace_area,
     fresh_id,
@@ -233,9 +233,12 @@ def apply_hallway(doc: Document, plan: FloorMap, h: HallwayFit) -> None:
         )
     ]
     lower, upper = h.side_lines()
+    strays = _stray_landmarks(plan, h)
     wall_ids = []
-    for side_line in (lower, upper):
-        landmarks = sorted({lid for w in _walls_on(h, side_line) for lid in w.landmarks})
+    for k, side_line in enumerate((lower, upper)):
+        landmarks = sorted(
+            {lid for w in _walls_on(h, side_line) for lid in w.landmarks} | strays[k]
+        )
         for lid in landmarks:
             set_landmark(plan, landmark_on_line(doc, lid, side_line))
         a, b = side_line.point(h.s0), side_line.point(h.s1)
@@ -255,6 +258,25 @@ def apply_hallway(doc: Document, plan: FloorMap, h: HallwayFit) -> None:
             width=float(h.width),
         )
     )
+
+
+def _stray_landmarks(plan: FloorMap, h: HallwayFit) -> tuple[set[str], set[str]]:
+    """Landmarks on walls that no fitted hallway holds yet (a raw wall of one landmark, or
+    a wall whose own hallway was not found) but that lie along this hallway, within a
+    metre of it and turned less than 20 degrees from it: the nearer side adopts them
+    (lower first), so no stray wall is left crossing a fitted hallway."""
+    held = {wid for x in plan.hallways if x.straight for wid in x.walls}
+    loose = {lid for w in plan.walls if w.id not in held for lid in w.landmarks}
+    lower, upper = set(), set()
+    zone = h.polygon().buffer(1.0)
+    for e in plan.landmarks:
+        if e.id not in loose or abs(angle_diff_pi(e.phi, h.phi)) > np.radians(20):
+            continue
+        if not zone.covers(Point(e.x, e.y)):
+            continue
+        off = float(offsets(e.x, e.y, h.phi)) - h.d
+        (lower if off < 0 else upper).add(e.id)
+    return lower, upper
 
 
 def _walls_on(h: HallwayFit, side: Line) -> list[WallFit]:
