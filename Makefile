@@ -6,7 +6,7 @@ STAMP = $(VENV)/.installed
 # Folders that ruff looks at (bench/ may not exist yet in a fresh clone).
 LINT_DIRS = $(wildcard floored tests bench plugins)
 
-.PHONY: install test demo gui bench lint clean
+.PHONY: install test demo gui bench figures lint clean
 
 install: $(STAMP)
 
@@ -39,6 +39,9 @@ bench: $(STAMP)
 	$(VENV)/bin/python bench/optimize_speed.py
 	$(VENV)/bin/python bench/export_speed.py
 	QT_QPA_PLATFORM=offscreen $(VENV)/bin/python bench/gui_speed.py
+
+figures: $(STAMP)
+	$(VENV)/bin/python bench/figures.py
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check $(LINT_DIRS)

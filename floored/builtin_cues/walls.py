@@ -140,7 +140,7 @@ class CollinearWalls(Cue):
         walls = fit_walls(doc, wall_params)
         feedback.progress(0.5)
         feedback.check()
-        hallways, _ = build_hallways(walls, doc, hall_params)
+        hallways = build_hallways(walls, doc, hall_params)
         feedback.check()
         proposals = [self._wall_proposal(doc, w) for w in walls]
         proposals += [self._hallway_proposal(doc, h) for h in hallways]

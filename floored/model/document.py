@@ -51,13 +51,3 @@ class Document:
     def landmark_index(self) -> dict[str, Landmark]:
         """Landmarks by id."""
         return {lm.id: lm for lm in self.landmarks}
-
-    def room_ids(self) -> set[str]:
-        """Every room id the document knows of: from doors, traces, the plan and the truth."""
-        ids = {lm.room for lm in self.landmarks if lm.room}
-        ids |= {t.room for t in self.traces if t.room}
-        if self.map is not None:
-            ids |= {r.id for r in self.map.rooms}
-        if self.truth is not None:
-            ids |= {r.id for r in self.truth.rooms}
-        return ids

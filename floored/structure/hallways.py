@@ -20,7 +20,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from shapely.geometry import Point, Polygon
+from shapely.geometry import Polygon
 
 from floored.model import Document
 from floored.structure.lines import (
@@ -545,18 +545,8 @@ def hallways_from_traces(
     return found
 
 
-@dataclass
-class Junction:
-    """Two hallways that meet, where their centrelines cross."""
-
-    a: int
-    b: int
-    point: np.ndarray
-
-
-def connect_hallways(hallways: list[HallwayFit], params: HallwayParams) -> list[Junction]:
+def connect_hallways(hallways: list[HallwayFit], params: HallwayParams) -> None:
     """Extend or trim hallway ends to the far wall of the hallway they run into."""
-    junctions = []
     for i, a in enumerate(hallways):
         for j, b in enumerate(hallways):
             if j <= i:
@@ -573,19 +563,17 @@ def connect_hallways(hallways: list[HallwayFit], params: HallwayParams) -> list[
             near_b = b.s0 - reach - a.width / 2 <= sb <= b.s1 + reach + a.width / 2
             if not (near_a and near_b):
                 continue
-            junctions.append(Junction(i, j, x))
             for h, s_x, other in ((a, sa, b), (b, sb, a)):
                 half = other.width / 2 / max(np.sin(angle), 0.5)
                 if abs(h.s1 - s_x) <= reach + half and h.s1 - s_x < half:
                     h.s1 = float(s_x + half)
                 elif abs(h.s0 - s_x) <= reach + half and s_x - h.s0 < half:
                     h.s0 = float(s_x - half)
-    return junctions
 
 
 def build_hallways(
     walls: list[WallFit], doc: Document, params: HallwayParams
-) -> tuple[list[HallwayFit], list[Junction]]:
+) -> list[HallwayFit]:
     """Every hallway of the floor, connected, with ids H1.. (longest first)."""
     tp = trace_points(doc)
     best_xy = {lm.id: np.array(lm.samples.best()[:2]) for lm in doc.landmarks}
@@ -595,12 +583,7 @@ def build_hallways(
     hallways += hallways_from_traces(tp, hallways, width, params)
     hallways = [h for h in hallways if h.length > 0]
     hallways.sort(key=lambda h: -h.length)
-    junctions = connect_hallways(hallways, params)
+    connect_hallways(hallways, params)
     for k, h in enumerate(hallways, start=1):
         h.id = f"H{k}"
-    return hallways, junctions
-
-
-def covers(h: HallwayFit, xy: np.ndarray, margin: float = 0.0) -> bool:
-    """Whether a point lies in the hallway's rectangle grown by ``margin``."""
-    return bool(h.polygon().buffer(margin).covers(Point(xy)))
+    return hallways
