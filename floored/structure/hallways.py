@@ -96,6 +96,9 @@ class HallwayParams:
     crossing_reach_m: float = 4.0
     trace_votes: float = 3.0
     lone_merge_m: float = 2.5
+    duplicate_gap_m: float = 1.0
+    """Parallel overlapping hallways closer across than their half widths plus this are
+    one corridor (real parallel hallways have rooms between them)."""
     trace_centre: float = 0.5
     """How far the centreline moves from the walls' towards the traces' (0 to 1)."""
     walls: WallParams = field(default_factory=WallParams)
@@ -372,7 +375,7 @@ def merge_duplicates(
     hallways: list[HallwayFit], tp: TracePoints, params: HallwayParams, typical: float
 ) -> list[HallwayFit]:
     """Merge parallel hallways that overlap along most of the shorter one and lie closer
-    across than their half widths: one walked corridor whose landmarks were rough enough
+    across than their half widths plus ``duplicate_gap_m``: one walked corridor whose landmarks were rough enough
     across the wall to be grouped into two. The merged hallway is centred on the traces
     of both; walls below that centre are its lower side, the others its upper side."""
     out = list(hallways)
@@ -387,7 +390,9 @@ def merge_duplicates(
                 across = abs(float(offsets(mb[0], mb[1], a.phi)) - a.d)
                 sb = sorted(float(along(*b.line.point(t), a.phi)) for t in (b.s0, b.s1))
                 overlap = min(a.s1, sb[1]) - max(a.s0, sb[0])
-                if across >= 0.5 * (a.width + b.width) or overlap < 0.5 * min(a.length, b.length):
+                if across >= 0.5 * (
+                    a.width + b.width
+                ) + params.duplicate_gap_m or overlap < 0.5 * min(a.length, b.length):
                     continue
                 out = [h for h in out if h is not a and h is not b]
                 out.append(_merge_two(a, b, tp, params, typical))
@@ -571,9 +576,7 @@ def connect_hallways(hallways: list[HallwayFit], params: HallwayParams) -> None:
                     h.s0 = float(s_x - half)
 
 
-def build_hallways(
-    walls: list[WallFit], doc: Document, params: HallwayParams
-) -> list[HallwayFit]:
+def build_hallways(walls: list[WallFit], doc: Document, params: HallwayParams) -> list[HallwayFit]:
     """Every hallway of the floor, connected, with ids H1.. (longest first)."""
     tp = trace_points(doc)
     best_xy = {lm.id: np.array(lm.samples.best()[:2]) for lm in doc.landmarks}
