@@ -33,23 +33,41 @@ def grid_floor(n_landmarks: int, n_samples: int, seed: int = 0) -> dict:
         for k in range(n_lines):
             c = k * spacing
             pts = np.array([[s, c] if axis == 0 else [c, s] for s in np.arange(0, length, 2.0)])
-            traces.append({"id": f"T{axis}-{k}", "kind": "hallway",
-                           "points": (pts + rng.normal(0, 0.1, pts.shape)).tolist()})
+            traces.append(
+                {
+                    "id": f"T{axis}-{k}",
+                    "kind": "hallway",
+                    "points": (pts + rng.normal(0, 0.1, pts.shape)).tolist(),
+                }
+            )
             for s in np.arange(step / 2, length, step):
                 for side in (-half, half):
                     if len(landmarks) >= n_landmarks:
                         break
                     x, y = (s, c + side) if axis == 0 else (c + side, s)
                     phi = 0.0 if axis == 0 else np.pi / 2
-                    landmarks.append({"id": f"L{len(landmarks)}", "kind": "poster", "samples": {
-                        "x": (x + rng.normal(0, 0.4, n_samples)).tolist(),
-                        "y": (y + rng.normal(0, 0.4, n_samples)).tolist(),
-                        "phi": (phi + rng.normal(0, 0.04, n_samples)).tolist(),
-                        "wl": np.full(n_samples, 2.0).tolist(),
-                        "wr": np.full(n_samples, 2.0).tolist(),
-                        "weight": rng.uniform(0.5, 1, n_samples).tolist()}})
-    return {"format": "floored", "version": 1, "units": "m", "name": "grid",
-            "landmarks": landmarks, "traces": traces}
+                    landmarks.append(
+                        {
+                            "id": f"L{len(landmarks)}",
+                            "kind": "poster",
+                            "samples": {
+                                "x": (x + rng.normal(0, 0.4, n_samples)).tolist(),
+                                "y": (y + rng.normal(0, 0.4, n_samples)).tolist(),
+                                "phi": (phi + rng.normal(0, 0.04, n_samples)).tolist(),
+                                "wl": np.full(n_samples, 2.0).tolist(),
+                                "wr": np.full(n_samples, 2.0).tolist(),
+                                "weight": rng.uniform(0.5, 1, n_samples).tolist(),
+                            },
+                        }
+                    )
+    return {
+        "format": "floored",
+        "version": 1,
+        "units": "m",
+        "name": "grid",
+        "landmarks": landmarks,
+        "traces": traces,
+    }
 
 
 def timed(doc, registry: Registry) -> tuple[dict[str, float], float]:  # noqa: ANN001

@@ -34,9 +34,11 @@ def test_macro_undoes_in_reverse_order(doc_dict):
     doc = parse_document(doc_dict)
     original = dumps_document(doc)
     history = History(doc)
-    steps = [MapCommand("a", lambda p: p.rooms.clear()),
-             MapCommand("b", lambda p: p.walls.clear()),
-             RejectCommand("k")]
+    steps = [
+        MapCommand("a", lambda p: p.rooms.clear()),
+        MapCommand("b", lambda p: p.walls.clear()),
+        RejectCommand("k"),
+    ]
     history.push(MacroCommand("all", steps))
     assert doc.map.rooms == [] and doc.map.walls == []
     history.undo()

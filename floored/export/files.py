@@ -29,4 +29,3 @@ def write_all(files: dict[Path, bytes]) -> list[Path]:
             f"cannot write: {exc.strerror or exc}", file=str(current or next(iter(files)))
         ) from None
     return list(files)
-

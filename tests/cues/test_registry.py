@@ -10,7 +10,7 @@ from floored.cues import API_VERSION, Cue, Param
 from floored.errors import InputError
 from floored.registry import Registry
 
-GOOD = '''
+GOOD = """
 from floored.cues import Cue, Param
 
 class TidyCue(Cue):
@@ -21,7 +21,7 @@ class TidyCue(Cue):
 
     def run(self, doc, params, feedback):
         return []
-'''
+"""
 
 
 def plugin_folder(tmp_path, **files: str):
@@ -60,16 +60,20 @@ def test_syntax_error_and_raising_at_import(tmp_path):
 
 def test_wrong_api_version_is_incompatible(tmp_path):
     text = GOOD.replace('version = "2.1"', f'version = "2.1"\n    api_version = {API_VERSION + 1}')
-    rec = by_id(Registry.discover([plugin_folder(tmp_path, future=text)],
-                                  entry_points_too=False))["tidy"]
+    rec = by_id(Registry.discover([plugin_folder(tmp_path, future=text)], entry_points_too=False))[
+        "tidy"
+    ]
     assert rec.status == "incompatible"
     assert f"needs cue API {API_VERSION + 1}" in rec.error
 
 
-@pytest.mark.parametrize(("change", "message"), [
-    ('id = "tidy"', "id must be a non-empty string"),
-    ('version = "2.1"', "version must be a string"),
-])
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        ('id = "tidy"', "id must be a non-empty string"),
+        ('version = "2.1"', "version must be a string"),
+    ],
+)
 def test_bad_declarations_fail(tmp_path, change, message):
     text = GOOD.replace(change, change.split("=")[0] + "= 3")
     rec = Registry.discover([plugin_folder(tmp_path, bad=text)], entry_points_too=False).records[0]
