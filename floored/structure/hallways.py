@@ -3,16 +3,21 @@
 A hallway is a straight strip: axis orientation ``phi``, centreline offset ``d``, width,
 and extent [s0, s1] along the axis. It is built in the paper's order of evidence:
 
-1. Walls. Two parallel walls facing each other bound a hallway; both are turned to
-   their mean orientation (weighted by landmarks) so that they are parallel. A wall
-   with no partner bounds a hallway whose far side is placed from the traces: people
-   walk near a hallway's middle, so the median trace offset is its centreline.
-2. Landmarks give the first extent (their wall segments); traces extend it to cover
-   the walked part of the strip that joins it without a gap.
+1. Walls. Two walls facing each other across a plausible width bound a hallway. Their
+   samples are voted on together so that both sides come out parallel (the paper turns
+   them to their mean orientation afterwards; a joint vote does it inside the
+   estimate), with the walked traces between them voting on the orientation too; the
+   centreline moves halfway (``trace_centre``) towards the traces' median, where people
+   walk. Lone walls that lie along such a hallway join its side; lone walls along one
+   another merge; a remaining lone wall makes a hallway of the typical width centred on
+   the traces beside it. Parallel hallways that overlap closer than their half widths
+   (plus ``duplicate_gap_m``) are one corridor and merge.
+2. Landmarks give the first extent (their agreed wall ends); traces extend it over the
+   walked part of the strip that joins it without a gap.
 3. Traces alone make the hallways that have no landmarks: walked stretches outside
    every hallway so far, cut at turns and fitted by their principal axis.
-4. Crossings (Jigsaw's wall connection): where a hallway ends near another that crosses
-   it, it is extended or trimmed to the other's far wall.
+4. Crossings (Jigsaw's wall connection): a hallway that ends near another crossing it is
+   extended to the other's far wall.
 """
 
 from __future__ import annotations
