@@ -47,6 +47,14 @@ class RightAngleCorners(Cue):
             unit="m",
         ),
         Param(
+            "anchor",
+            "choice",
+            "shift",
+            "after squaring, move the floor back onto its landmarks' earlier places by a "
+            "shift (the longest hallway keeps its orientation) or a rigid motion",
+            choices=("shift", "rigid"),
+        ),
+        Param(
             "axes",
             "choice",
             "longest",
@@ -69,12 +77,12 @@ class RightAngleCorners(Cue):
         return proposals
 
     def _proposal(self, c: CornerFit, off: float, params: dict[str, Any]) -> Proposal:
-        reach, axes = params["reach_m"], params["axes"]
+        reach, axes, anchor = params["reach_m"], params["axes"], params["anchor"]
 
         def fix() -> MapCommand:
             def edit(plan: FloorMap) -> None:
                 record_corner(plan, c, "accepted")
-                square_accepted(plan, reach, axes)
+                square_accepted(plan, reach, axes, anchor)
 
             return MapCommand(f"square the corner of {c.a} and {c.b}", edit)
 

@@ -184,7 +184,9 @@ def consensus_orientation(plan: FloorMap) -> float:
     return float(np.mod(angle / 4, np.pi / 2))
 
 
-def square_accepted(plan: FloorMap, reach: float = 3.0, axes: str = "longest") -> None:
+def square_accepted(
+    plan: FloorMap, reach: float = 3.0, axes: str = "longest", anchor: str = "shift"
+) -> None:
     """Turn hallways across every accepted corner onto the building's axes (see module).
 
     ``axes`` = "longest" (the default) is the paper's choice, the longest hallway's
@@ -264,7 +266,7 @@ def square_accepted(plan: FloorMap, reach: float = 3.0, axes: str = "longest") -
         delta = _to_axes(ref_phi, line_c.phi)
         if abs(delta) > 1e-12:
             rotate_group(plan, subtree(child), x, delta, owner)
-    keep_in_place(plan, before)
+    keep_in_place(plan, before, anchor)
 
 
 def _to_axes(axis: float, phi: float) -> float:
@@ -273,21 +275,35 @@ def _to_axes(axis: float, phi: float) -> float:
     return float(angle_diff_pi(axis + np.pi / 2, phi)) if abs(delta) > np.pi / 4 else delta
 
 
-def keep_in_place(plan: FloorMap, before: dict[str, tuple[float, float]]) -> None:
-    """Move the whole plan back so that its landmarks' centroid is where it was before
-    squaring.
+def keep_in_place(
+    plan: FloorMap, before: dict[str, tuple[float, float]], anchor: str = "shift"
+) -> None:
+    """Move the whole plan back onto where its landmarks were before squaring.
 
     Squaring turns hallways about corners, pivoting on the longest hallway; the choice of
     pivot should not shift the floor as a whole away from the frame of its data (whose
-    walks started from known entrances). Only the shift is undone: the orientation is the
-    axes' (see :func:`square_accepted`).
+    walks started from known entrances). ``anchor`` = "shift" (the default) undoes only
+    the shift of the landmarks' centroid, so the longest hallway keeps its orientation
+    as the paper has it; "rigid" also turns the floor by the rotation (Kabsch) that best
+    maps the squared landmarks back onto their earlier places, spreading the turn over
+    the whole floor instead of leaving it all on the hallways beyond corners.
     """
     ids = [e.id for e in plan.landmarks if e.id in before]
     if not ids:
         return
     now = np.array([[e.x, e.y] for e in plan.landmarks if e.id in before])
     then = np.array([before[i] for i in ids])
-    _translate(plan, then.mean(axis=0) - now.mean(axis=0))
+    cn, ct = now.mean(axis=0), then.mean(axis=0)
+    if anchor == "rigid" and len(ids) >= 2:
+        u, _, vt = np.linalg.svd((now - cn).T @ (then - ct))
+        r = (u @ vt).T
+        if np.linalg.det(r) > 0:
+            angle = float(np.arctan2(r[1, 0], r[0, 0]))
+            owner = {f"landmark:{e.id}": "*" for e in plan.landmarks}
+            owner.update({f"wall:{w.id}": "*" for w in plan.walls})
+            owner.update({f"room:{x.id}": "*" for x in plan.rooms})
+            rotate_group(plan, {h.id for h in plan.hallways} | {"*"}, cn, angle, owner)
+    _translate(plan, ct - cn)
 
 
 def _translate(plan: FloorMap, shift: np.ndarray) -> None:
