@@ -191,6 +191,18 @@ def cmd_plugins(args: argparse.Namespace) -> int:
     widths = [max(len(row[i]) for row in rows) for i in range(5)]
     for row in rows:
         print("  ".join(cell.ljust(widths[i]) for i, cell in enumerate(row[:5])) + "  " + row[5])
+    if args.params:
+        for r in registry.loaded():
+            assert r.cue_class is not None
+            print(f"\n{r.id}: {r.name}")
+            for p in r.cue_class.all_params():
+                rng = ""
+                if p.choices:
+                    rng = " (" + " | ".join(p.choices) + ")"
+                elif p.minimum is not None or p.maximum is not None:
+                    rng = f" ({p.minimum} .. {p.maximum})"
+                unit = f" {p.unit}" if p.unit else ""
+                print(f"  --set {r.id}.{p.name}={p.default}{unit}{rng}: {p.help}")
     return EXIT_OK
 
 
@@ -294,9 +306,18 @@ def build_parser() -> argparse.ArgumentParser:
         description="List every cue found in the floored.cues entry points and plugin "
         "folders: id, name, version, where it came from, status and error.",
         formatter_class=argparse.RawDescriptionHelpFormatter,
-        epilog=_examples("floored plugins", "floored plugins --plugins ~/floored-cues"),
+        epilog=_examples(
+            "floored plugins",
+            "floored plugins --params",
+            "floored plugins --plugins ~/floored-cues",
+        ),
     )
     p.add_argument("--plugins", action="append", metavar="DIR", help=plugin_help)
+    p.add_argument(
+        "--params",
+        action="store_true",
+        help="also list each loaded cue's parameters, as --set takes them",
+    )
 
     p = sub.add_parser(
         "export",
@@ -354,6 +375,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("floored: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # the reader went away (floored plugins | head): not an error
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return EXIT_OK
     except Exception as exc:  # a bug: say so in one line, never a traceback by default
         if os.environ.get("FLOORED_DEBUG"):
             traceback.print_exc()

@@ -146,3 +146,22 @@ def test_plugins_lists_builtin_and_broken_plugins(tmp_path, capsys):
     for cue in ("walls", "corners", "rooms"):
         assert cue in out
     assert "broken" in out and "failed" in out and "not_a_module_anywhere" in out
+
+
+def test_plugins_params_lists_every_parameter_as_set_takes_it(capsys):
+    assert main(["plugins", "--params"]) == 0
+    out = capsys.readouterr().out
+    assert "--set corners.tolerance_deg=5.0 deg (0.0 .. 45.0)" in out
+    assert "--set rooms.inset_m=0.4 m" in out
+    assert "--set corners.axes=longest (longest | consensus)" in out
+
+
+def test_a_closed_pipe_is_not_an_internal_error():
+    proc = subprocess.run(
+        f"{sys.executable} -m floored plugins --params | head -1",
+        shell=True,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert proc.stdout.startswith("id") and "internal error" not in proc.stderr
