@@ -36,7 +36,6 @@ from floored.structure.lines import (
     normal,
     offsets,
 )
-from floored.structure.voting import vote_parallel
 from floored.structure.walls import WallFit, WallParams, merge_walls
 
 
@@ -235,14 +234,14 @@ def _paired_hallway(
         np.array([len(w.landmarks) for w in walls], dtype=float),
     )
     groups = [_concat(lower), _concat(upper)]
-    va, vb = vote_parallel(groups, phi0)[:2]
+    va, vb = params.walls.vote_parallel(groups, phi0)[:2]
     for _ in range(2):
         phi, da = va.line.phi, va.line.d
         db = float(vb.line.d if np.cos(vb.line.phi - phi) > 0 else -vb.line.d)
         walked = _trace_group(tp, phi, 0.5 * (da + db), abs(db - da), params)
         if walked is None or params.trace_votes <= 0:
             break
-        va, vb = vote_parallel([*groups, walked], phi)[:2]
+        va, vb = params.walls.vote_parallel([*groups, walked], phi)[:2]
     phi, da = va.line.phi, va.line.d
     db = float(vb.line.d if np.cos(vb.line.phi - phi) > 0 else -vb.line.d)
     d, width = 0.5 * (da + db), abs(db - da)

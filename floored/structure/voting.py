@@ -168,39 +168,18 @@ def vote_line(
     smooth_m: float = 0.75,
     smooth_deg: float = 0.5,
 ) -> Vote:
-    """Vote for the wall line of a group of samples whose orientations are near ``phi0``."""
-    coarse = accumulate(
-        x,
-        y,
-        phi,
-        weight,
-        theta_grid(phi0, window_deg, bin_deg * COARSE_STEPS),
+    """Vote for the wall line of a group of samples whose orientations are near ``phi0``
+    (the one-wall case of :func:`vote_parallel`)."""
+    return vote_parallel(
+        [(x, y, phi, weight)],
+        phi0,
+        window_deg=window_deg,
         spread_deg=spread_deg,
         bin_deg=bin_deg,
         bin_m=bin_m,
         smooth_m=smooth_m,
         smooth_deg=smooth_deg,
-    )
-    i0 = int(np.unravel_index(int(np.argmax(coarse.acc)), coarse.acc.shape)[0])
-    a = accumulate(
-        x,
-        y,
-        phi,
-        weight,
-        theta_grid(float(coarse.thetas[i0]), bin_deg * COARSE_STEPS, bin_deg),
-        spread_deg=spread_deg,
-        bin_deg=bin_deg,
-        bin_m=bin_m,
-        smooth_m=smooth_m,
-        smooth_deg=smooth_deg,
-    )
-    i, j = np.unravel_index(int(np.argmax(a.acc)), a.acc.shape)
-    di, dj = _subbin(a.acc, i, j)
-    line = _line_at(a, i + di, j + dj)
-    support, n = _support(
-        x, y, phi, np.asarray(weight, dtype=float), line, bin_deg, spread_deg, bin_m
-    )
-    return Vote(line=line, support=support, samples=len(x), supporting_samples=n)
+    )[0]
 
 
 def vote_parallel(

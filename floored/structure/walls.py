@@ -24,7 +24,7 @@ from shapely.geometry import LineString
 from floored.model import Document, Landmark
 from floored.structure.clustering import cluster_offsets, cluster_orientations, split_by_gaps
 from floored.structure.lines import Line, along, angle_diff_pi, circular_mean_pi, normal, offsets
-from floored.structure.voting import Vote, vote_line
+from floored.structure.voting import Vote, vote_line, vote_parallel
 
 
 @dataclass
@@ -55,6 +55,18 @@ class WallParams:
     vote_spread_deg: float = 2.0
     vote_bin_deg: float = 0.1
     vote_bin_m: float = 0.05
+
+    def vote_parallel(self, groups: list[tuple[np.ndarray, ...]], phi0: float) -> list[Vote]:
+        """One joint vote for parallel walls (see :func:`vote_parallel`), with these
+        parameters."""
+        return vote_parallel(
+            groups,
+            phi0,
+            window_deg=self.vote_window_deg,
+            spread_deg=self.vote_spread_deg,
+            bin_deg=self.vote_bin_deg,
+            bin_m=self.vote_bin_m,
+        )
 
     def vote(self, samples: tuple[np.ndarray, ...], phi0: float) -> Vote:
         """Majority vote for the line of ``samples`` (x, y, phi, weight) near ``phi0``."""

@@ -85,3 +85,22 @@ def test_proposal_keys_are_stable_across_runs():
     second = sorted(p.key for p in propose(doc, CollinearWalls).proposals)
     assert first == second
     assert all(k.startswith("walls:") for k in first)
+
+
+def test_hallway_votes_use_the_cues_vote_parameters():
+    # Regression: the joint vote of a hallway's two walls once ran with default vote
+    # settings whatever the cue was given.
+    from floored.structure.hallways import HallwayParams, build_hallways
+    from floored.structure.walls import WallParams, fit_walls
+
+    class Recording(WallParams):
+        calls: list = []
+
+        def vote_parallel(self, groups, phi0):
+            Recording.calls.append(self.vote_bin_deg)
+            return super().vote_parallel(groups, phi0)
+
+    doc = parse_document(l_floor(90.0))
+    wall_params = Recording(vote_bin_deg=0.2)
+    build_hallways(fit_walls(doc, wall_params), doc, HallwayParams(walls=wall_params))
+    assert Recording.calls and set(Recording.calls) == {0.2}
