@@ -121,7 +121,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--particles", type=int, default=500)
-    parser.add_argument("--buildings", default="office,lab")
+    parser.add_argument("--buildings", default=",".join(BUILDINGS))
     parser.add_argument(
         "--set",
         action="append",
@@ -148,7 +148,8 @@ def main() -> None:
     for building in args.buildings.split(","):
         mine = [r for r in runs if r.building == building]
         for stage in ("input", "optimized"):
-            print(f"| {building} | paper {stage} | {_paper_row(PAPER[(building, stage)])} |")
+            if (building, stage) in PAPER:
+                print(f"| {building} | paper {stage} | {_paper_row(PAPER[(building, stage)])} |")
             evs = [r.input if stage == "input" else r.optimized for r in mine]
             if all(ev is not None for ev in evs):
                 mean = np.mean([_row(ev) for ev in evs], axis=0)  # type: ignore[arg-type]

@@ -12,7 +12,7 @@ import time
 from dataclasses import dataclass, field
 from typing import Any
 
-from floored.commands import History, MapCommand, rejected_keys
+from floored.commands import History, MacroCommand, rejected_keys
 from floored.cues.api import Canceled, Cue, Feedback, Proposal
 from floored.errors import one_line_error
 from floored.model import Document
@@ -29,6 +29,11 @@ class CueRun:
     accepted: int = 0
     skipped_rejected: int = 0
     seconds: float = 0.0
+    solve_seconds: float = 0.0
+    """Time spent accepting: solving the adjustment and checking the plan."""
+    declined: list[str] = field(default_factory=list)
+    """Proposals the default policy declined because they made the plan's checks worse,
+    each with the sentence why."""
     error: str = ""
     canceled: bool = False
 
@@ -38,6 +43,8 @@ class Report:
     """Every cue's run, in order."""
 
     runs: list[CueRun] = field(default_factory=list)
+    checks_before: Any = None
+    checks_after: Any = None
 
     @property
     def ok(self) -> bool:
@@ -46,20 +53,31 @@ class Report:
 
     def table(self) -> str:
         """A plain-text table for the terminal."""
-        lines = [f"{'cue':<22} {'proposals':>9} {'accepted':>9} {'time':>9}  note"]
+        lines = [f"{'cue':<22} {'proposals':>9} {'accepted':>9} {'cue time':>9} {'solve':>9}  note"]
         for r in self.runs:
             note = r.error or ("canceled" if r.canceled else "")
             if r.skipped_rejected:
                 note = (note + "; " if note else "") + f"{r.skipped_rejected} rejected before"
+            if r.declined:
+                note = (note + "; " if note else "") + f"{len(r.declined)} declined"
             lines.append(
                 f"{r.cue_id:<22} {len(r.proposals):>9} {r.accepted:>9} "
-                f"{r.seconds * 1000:>7.0f}ms  {note}"
+                f"{r.seconds * 1000:>7.0f}ms {r.solve_seconds * 1000:>7.0f}ms  {note}"
             )
         total = sum(r.seconds for r in self.runs)
+        solve = sum(r.solve_seconds for r in self.runs)
         lines.append(
             f"{'total':<22} {sum(len(r.proposals) for r in self.runs):>9} "
-            f"{sum(r.accepted for r in self.runs):>9} {total * 1000:>7.0f}ms"
+            f"{sum(r.accepted for r in self.runs):>9} {total * 1000:>7.0f}ms "
+            f"{solve * 1000:>7.0f}ms"
         )
+        for r in self.runs:
+            lines += [f"declined {d}" for d in r.declined]
+        if self.checks_before is not None and self.checks_after is not None:
+            from floored.checks import compare_table
+
+            lines += ["", "checks against the plan's own evidence (no truth)"]
+            lines.append(compare_table(self.checks_before, self.checks_after))
         return "\n".join(lines)
 
 
@@ -97,18 +115,27 @@ def optimize(
 ) -> Report:
     """Run the cues in order, each accepting what its default policy accepts.
 
+    A cue's accepted proposals become constraints of one global adjustment
+    (:mod:`floored.adjust.engine`), solved once per cue. The default policy also
+    guards the plan's fit to its own evidence (:mod:`floored.checks`): when a cue's
+    batch makes it clearly worse, the batch is taken back and its proposals are
+    accepted one at a time, each only if the plan does not get worse; the declined ones
+    say why in the report.
+
     ``cue_ids`` picks and orders nothing: the registry's order (walls, corners, rooms,
-    then plugins) always holds, so that each cue sees the work of the ones before it.
+    then plugins) always holds.
     """
+    from floored.adjust.engine import solve_document
+    from floored.checks import check_plan
+
     feedback = feedback or Feedback()
     history = history or History(doc)
     params = params or {}
     records = registry.loaded()
     if cue_ids is not None:
         records = [r for r in records if r.id in cue_ids]
-    if doc.map is None:
-        history.push(MapCommand("start from the uncorrected map", lambda plan: None))
     report = Report()
+    report.checks_before = check_plan(doc, doc.map or solve_document(doc, []).plan)
     for i, record in enumerate(records):
         assert record.cue_class is not None
         cue_class = record.cue_class
@@ -116,23 +143,73 @@ def optimize(
         if feedback.is_canceled:
             sub.cancel()
         run = propose(doc, cue_class, params.get(record.id), sub)
-        start = time.perf_counter()
         if not run.error and not run.canceled:
             resolved = cue_class.resolve_params(params.get(record.id))
             judge = cue_class()
+            chosen = []
             for proposal in run.proposals:
                 try:
                     if judge.accepts(proposal, resolved):
-                        history.push(proposal.fix())
-                        run.accepted += 1
-                except Exception as exc:  # noqa: BLE001 - report the fix that failed
-                    run.error = f"fixing {proposal.key}: {one_line_error(exc)}"
+                        chosen.append(proposal)
+                except Exception as exc:  # noqa: BLE001 - report the policy that failed
+                    run.error = f"judging {proposal.key}: {one_line_error(exc)}"
                     break
-        run.seconds += time.perf_counter() - start
+            start = time.perf_counter()
+            try:
+                _accept_guarded(doc, history, chosen, run)
+            except Exception as exc:  # noqa: BLE001 - report the fix that failed
+                run.error = f"accepting: {one_line_error(exc)}"
+            run.solve_seconds = time.perf_counter() - start
         report.runs.append(run)
-    if doc.map is not None and doc.map.source != "optimized":
-        history.push(
-            MapCommand("mark the plan optimized", lambda plan: setattr(plan, "source", "optimized"))
-        )
+    report.checks_after = check_plan(doc, doc.map or solve_document(doc, []).plan)
     feedback.progress(1.0)
     return report
+
+
+def _accept_guarded(doc: Document, history: History, chosen: list[Proposal], run: CueRun) -> None:
+    """Accept ``chosen`` as one step unless that makes the plan's own checks clearly
+    worse; then one at a time, declining each proposal that makes them worse."""
+    from floored.adjust.engine import merged, solve_document
+    from floored.checks import check_plan
+
+    if not chosen:
+        return
+    commands = [p.fix() for p in chosen]
+    before = check_plan(doc, doc.map or solve_document(doc, []).plan)
+    step = merged(commands, f"accept {len(chosen)} {run.cue_id} proposals")
+    if step is None:
+        step = MacroCommand(f"accept {len(chosen)} {run.cue_id} proposals", commands)
+    history.push(step)
+    assert doc.map is not None
+    rooms = any(p.kind == "room" for p in chosen)
+    worse = _judged(check_plan(doc, doc.map), before, rooms)
+    if worse is None:
+        run.accepted = len(chosen)
+        return
+    history.undo()
+    for proposal in sorted(chosen, key=lambda p: p.key):
+        base = check_plan(doc, doc.map or solve_document(doc, []).plan)
+        history.push(proposal.fix())
+        assert doc.map is not None
+        worse = _judged(check_plan(doc, doc.map), base, proposal.kind == "room")
+        if worse is None:
+            run.accepted += 1
+        else:
+            history.undo()
+            run.declined.append(f"{proposal.key}: {worse}")
+
+
+def _judged(after: Any, before: Any, rooms: bool) -> str | None:
+    """What got clearly worse. Hallway, wall and corner proposals are judged on the
+    hallways (trace coverage, connectivity): until the rooms are reshaped, rooms drawn
+    as walked follow their doors into overlaps that the room proposals then resolve."""
+    if not rooms:
+        import dataclasses
+
+        after = dataclasses.replace(
+            after,
+            room_overlaps=before.room_overlaps,
+            rooms_into_hallways=before.rooms_into_hallways,
+            unreachable_rooms=before.unreachable_rooms,
+        )
+    return after.worse_than(before)

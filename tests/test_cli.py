@@ -151,9 +151,9 @@ def test_plugins_lists_builtin_and_broken_plugins(tmp_path, capsys):
 def test_plugins_params_lists_every_parameter_as_set_takes_it(capsys):
     assert main(["plugins", "--params"]) == 0
     out = capsys.readouterr().out
-    assert "--set corners.tolerance_deg=5.0 deg (0.0 .. 45.0)" in out
+    assert "--set corners.tolerance_deg=10.0 deg (0.0 .. 45.0)" in out
     assert "--set rooms.inset_m=0.4 m" in out
-    assert "--set corners.axes=longest (longest | consensus)" in out
+    assert "--set walls.offset_eps_m=1.2 m" in out
 
 
 def test_a_closed_pipe_is_not_an_internal_error():

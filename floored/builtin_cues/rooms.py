@@ -1,19 +1,22 @@
 """Cue 3, room shapes (paper section IV-C): rectangles, circles or polygons fitted to
-room traces, each placed at its door."""
+room traces, each placed at its door.
+
+A proposal's constraint holds the fitted outline in the walk's frame; the plan places
+it at the door's solved position, turned with the door's wall
+(:func:`floored.structure.rooms.place_room`), and then arranges all rooms as a set so
+that none overlaps another or a hallway (:mod:`floored.structure.room_set`).
+"""
 
 from __future__ import annotations
 
 from typing import Any
 
-import numpy as np
+from shapely.geometry import Polygon
 
-from floored.commands import MapCommand
+from floored.adjust.constraints import RoomShape
+from floored.adjust.engine import ConstraintCommand
 from floored.cues import Cue, Feedback, Param, Proposal
-from floored.geometry import hallway_polygon, room_polygon, union
-from floored.mapping import current_map
-from floored.model import Document, FloorMap, Trace
-from floored.structure.lines import angle_diff_pi
-from floored.structure.rooms import Placement, place_room
+from floored.model import Document, Trace
 from floored.structure.shapes import fit_room_shape
 
 
@@ -22,7 +25,7 @@ class RoomShapes(Cue):
 
     id = "rooms"
     name = "Room shapes"
-    version = "1.0"
+    version = "2.0"
     order = 30
     description = (
         "Fits each room's trace with its minimum-area rectangle or smallest "
@@ -51,79 +54,52 @@ class RoomShapes(Cue):
     )
 
     def run(self, doc: Document, params: dict[str, Any], feedback: Feedback) -> list[Proposal]:
-        plan = current_map(doc)
-        estimates = {e.id: e for e in plan.landmarks}
         traces: dict[str, Trace] = {}
         for t in doc.traces:
             if (
                 t.kind == "room"
                 and t.room
+                and t.door
                 and (t.room not in traces or len(t.points) > len(traces[t.room].points))
             ):
                 traces[t.room] = t
-        hallways = union(hallway_polygon(h) for h in plan.hallways)
+        known = {lm.id for lm in doc.landmarks}
         proposals = []
         for k, (room_id, trace) in enumerate(sorted(traces.items())):
             feedback.check()
-            door = estimates.get(trace.door or "")
-            if door is None:
+            if trace.door not in known:
                 continue
-            fit = fit_room_shape(trace.points, params["threshold"])
-            others = union(room_polygon(r) for r in plan.rooms if r.id != room_id)
-            raw_phi = doc.landmark(door.id).samples.best()[2]
-            placement = place_room(
-                room_id,
-                trace.door,
-                fit,
-                trace.points[0],
-                np.array([door.x, door.y]),
-                float(angle_diff_pi(door.phi, raw_phi)),
-                door.phi,
-                hallways,
-                others,
-                params["inset_m"],
-            )
-            proposals.append(
-                self._proposal(room_id, trace, fit.shape, fit.r_rec, fit.r_cir, placement)
-            )
+            proposals.append(self._proposal(room_id, trace, params))
             feedback.progress((k + 1) / len(traces))
         return proposals
 
-    def _proposal(
-        self,
-        room_id: str,
-        trace: Trace,
-        shape: str,
-        r_rec: float,
-        r_cir: float,
-        placement: Placement,
-    ) -> Proposal:
-        room = placement.room
-
-        def fix() -> MapCommand:
-            def edit(plan: FloorMap) -> None:
-                plan.rooms = [r for r in plan.rooms if r.id != room_id] + [room]
-
-            return MapCommand(f"reshape {room_id} as a {shape}", edit)
-
+    def _proposal(self, room_id: str, trace: Trace, params: dict[str, Any]) -> Proposal:
+        fit = fit_room_shape(trace.points, params["threshold"])
+        key = f"{self.id}:shape:{room_id}"
+        c = RoomShape(
+            key,
+            room_id,
+            str(trace.door),
+            fit.shape,
+            tuple((float(x), float(y)) for x, y in fit.ring),
+            (float(trace.points[0][0]), float(trace.points[0][1])),
+            float(params["inset_m"]),
+            float(fit.angle_deg),
+            (float(fit.center[0]), float(fit.center[1])) if fit.center else None,
+            float(fit.radius) if fit.radius is not None else None,
+        )
         return Proposal(
             cue=self.id,
             code="shape",
             kind="room",
             objects=(room_id,),
             message=(
-                f"Room {room_id} is a {shape} (fills {100 * r_rec:.0f}% of its "
-                f"bounding rectangle, {100 * r_cir:.0f}% of its circle); placed at "
-                f"door {trace.door}, turned {placement.rotation_deg:+.1f} deg"
+                f"Room {room_id} is a {fit.shape} (fills {100 * fit.r_rec:.0f}% of its "
+                f"bounding rectangle, {100 * fit.r_cir:.0f}% of its circle); placed at "
+                f"door {trace.door}"
             ),
-            confidence=float(max(r_rec, r_cir)),
-            fix=fix,
-            geometry=room_polygon(room),
-            evidence={
-                "shape": shape,
-                "r_rec": r_rec,
-                "r_cir": r_cir,
-                "rotation_deg": placement.rotation_deg,
-                "overlap_m2": placement.overlap_m2,
-            },
+            confidence=float(max(fit.r_rec, fit.r_cir)),
+            fix=lambda: ConstraintCommand(f"reshape {room_id} as a {fit.shape}", [c]),
+            geometry=Polygon(fit.ring),
+            evidence={"shape": fit.shape, "r_rec": fit.r_rec, "r_cir": fit.r_cir},
         )

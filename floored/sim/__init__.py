@@ -1,8 +1,9 @@
 """Simulated crowdsourced inputs: truth buildings, walks, PDR and the landmark particle filter.
 
 ``simulate(truth_doc, seed)`` turns any FORMAT.md truth document into a raw input
-document; ``office_truth()`` and ``lab_truth()`` are the paper's two buildings. These
-are imported lazily so that ``python -m floored.sim.buildings`` runs cleanly.
+document; ``office_truth()`` and ``lab_truth()`` are the paper's two buildings, and
+``BUILDINGS`` names every built-in floor. These are imported lazily so that ``python -m
+floored.sim.buildings`` runs cleanly.
 """
 
 from __future__ import annotations

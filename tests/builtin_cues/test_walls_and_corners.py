@@ -1,5 +1,5 @@
-"""Golden floors for cues 1 and 2: skewed hallways come back, right angles are squared,
-other angles are left alone."""
+"""Golden floors for cues 1 and 2 on the constraint model: hallways from the walks,
+landmarks on their walls, right angles made exact, other angles left alone."""
 
 from __future__ import annotations
 
@@ -9,11 +9,10 @@ from golden_floors import l_floor
 
 from floored.builtin_cues.corners import RightAngleCorners
 from floored.builtin_cues.walls import CollinearWalls
-from floored.commands import History
+from floored.commands import History, RejectCommand
 from floored.io.native import parse_document
 from floored.pipeline import optimize, propose
 from floored.registry import Registry
-from floored.structure.corners import hallway_line
 
 
 def registry(*cues):
@@ -25,8 +24,12 @@ def registry(*cues):
 
 def orientations(doc) -> list[float]:
     """Axis orientations of the straight hallways, degrees in [-45, 135)."""
-    degrees = (np.degrees(hallway_line(h)[0].phi) for h in doc.map.hallways if h.straight)
-    return sorted((d + 45) % 180 - 45 for d in degrees)
+    out = []
+    for h in doc.map.hallways:
+        if h.straight:
+            (x0, y0), (x1, y1) = h.axis
+            out.append((np.degrees(np.arctan2(y1 - y0, x1 - x0)) + 45) % 180 - 45)
+    return sorted(out)
 
 
 def test_walls_find_both_hallways_and_put_landmarks_on_the_walls():
@@ -44,36 +47,26 @@ def test_walls_find_both_hallways_and_put_landmarks_on_the_walls():
         assert off == pytest.approx(1.25, abs=0.3), e.id
 
 
-def test_a_hallway_turned_3_degrees_comes_back_within_half_a_degree():
+def test_a_corner_3_degrees_off_is_made_exact_turning_both_hallways_least():
     doc = parse_document(l_floor(93.0))
     optimize(doc, registry(CollinearWalls, RightAngleCorners))
-    assert orientations(doc) == [pytest.approx(0.0, abs=0.5), pytest.approx(90.0, abs=0.5)]
-    (corner,) = doc.map.corners
-    assert corner.status == "accepted" and corner.angle_deg == pytest.approx(93.0, abs=0.7)
-    # Its landmarks turned with it.
-    b_phis = [
-        (np.degrees(e.phi) + 45) % 180 - 45 for e in doc.map.landmarks if e.id.startswith("Lb")
-    ]
-    assert b_phis == [pytest.approx(90.0, abs=0.5)] * len(b_phis)
+    a, b = orientations(doc)
+    assert b - a == pytest.approx(90.0, abs=0.05)
+    # Least movement: the 40 m hallway turns less than the 24 m one.
+    assert abs(a) < abs(b - 93.0)
+    assert doc.map.corners and doc.map.corners[0].status == "accepted"
 
 
 def test_a_60_degree_corner_is_left_alone():
     doc = parse_document(l_floor(60.0))
-    optimize(doc, registry(CollinearWalls))
-    before = orientations(doc)
-    run = propose(doc, RightAngleCorners)
-    assert run.proposals == []
-    optimize(doc, registry(RightAngleCorners))
-    assert orientations(doc) == pytest.approx(before)
-    assert before == [pytest.approx(0.0, abs=0.5), pytest.approx(60.0, abs=0.5)]
+    assert propose(doc, RightAngleCorners).proposals == []
+    optimize(doc, registry(CollinearWalls, RightAngleCorners))
+    assert orientations(doc) == [pytest.approx(0.0, abs=0.5), pytest.approx(60.0, abs=0.5)]
 
 
 def test_a_rejected_corner_is_not_proposed_again():
     doc = parse_document(l_floor(92.0))
-    optimize(doc, registry(CollinearWalls))
     (proposal,) = propose(doc, RightAngleCorners).proposals
-    from floored.commands import RejectCommand
-
     History(doc).push(RejectCommand(proposal.key))
     again = propose(doc, RightAngleCorners)
     assert again.proposals == [] and again.skipped_rejected == 1
@@ -82,25 +75,6 @@ def test_a_rejected_corner_is_not_proposed_again():
 def test_proposal_keys_are_stable_across_runs():
     doc = parse_document(l_floor(90.0))
     first = sorted(p.key for p in propose(doc, CollinearWalls).proposals)
-    second = sorted(p.key for p in propose(doc, CollinearWalls).proposals)
+    second = sorted(p.key for p in propose(parse_document(l_floor(90.0)), CollinearWalls).proposals)
     assert first == second
     assert all(k.startswith("walls:") for k in first)
-
-
-def test_hallway_votes_use_the_cues_vote_parameters():
-    # Regression: the joint vote of a hallway's two walls once ran with default vote
-    # settings whatever the cue was given.
-    from floored.structure.hallways import HallwayParams, build_hallways
-    from floored.structure.walls import WallParams, fit_walls
-
-    class Recording(WallParams):
-        calls: list = []
-
-        def vote_parallel(self, groups, phi0):
-            Recording.calls.append(self.vote_bin_deg)
-            return super().vote_parallel(groups, phi0)
-
-    doc = parse_document(l_floor(90.0))
-    wall_params = Recording(vote_bin_deg=0.2)
-    build_hallways(fit_walls(doc, wall_params), doc, HallwayParams(walls=wall_params))
-    assert Recording.calls and set(Recording.calls) == {0.2}

@@ -1,0 +1,163 @@
+"""Landmarks assigned to a hallway segment and a side, after the traces made the network,
+and each wall's line voted from all its particle samples (paper IV-A-2).
+
+- A landmark belongs to the nearest segment whose centreline runs within
+  ``ASSIGN_ANGLE_DEG`` of its wall orientation, that passes it within
+  ``ASSIGN_OFFSET_M`` across and whose extent reaches it along; its side is the sign
+  of its offset from that centreline. Landmarks that no segment takes are clustered as
+  the paper does, by DBSCAN on orientation then offset (:mod:`floored.structure
+  .clustering`), into free walls (a wall with no walk along it).
+- Both sides of a hallway are voted together (:func:`vote_parallel`), so they come out
+  parallel and the vote gives the width; one side alone is voted by itself.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from floored.adjust.network import HallwayNetwork, Segment
+from floored.model import Document
+from floored.structure.clustering import cluster_offsets, cluster_orientations
+from floored.structure.lines import Line, angle_diff_pi, circular_mean_pi, offsets
+from floored.structure.voting import Vote, vote_line, vote_parallel
+
+ASSIGN_ANGLE_DEG = 20.0
+"""Wall orientations of single best samples are off by up to ~10 degrees (p90 7)."""
+ASSIGN_OFFSET_M = 4.0
+"""A wall within this of a walked centreline (half the widest hallway, 5 m, plus the
+across error of a single landmark, p90 ~2 m in rough inputs) belongs to that hallway."""
+ALONG_SLACK_M = 3.0
+"""How far beyond a segment's walked extent a landmark may still sit (walks turn back
+before a dead end's wall; a door may sit in the corner)."""
+MIN_WIDTH_M = 1.2
+MAX_WIDTH_M = 5.0
+
+
+@dataclass
+class SideWall:
+    """The landmarks on one side of one hallway (or one free wall) and their vote."""
+
+    landmarks: list[str]
+    vote: Vote
+    segment: str | None = None
+    side: int = 0
+
+
+@dataclass
+class HallwayEvidence:
+    """What the landmarks say about one segment: its walls and its width."""
+
+    segment: Segment
+    walls: list[SideWall] = field(default_factory=list)
+    width: float = 0.0
+    width_sd: float = 0.5
+    source: str = "traces"  # "walls", "wall+traces" or "traces"
+
+
+def assign_landmarks(doc: Document, net: HallwayNetwork) -> dict[str, tuple[str, int]]:
+    """Landmark id -> (segment id, side) for the landmarks that a segment takes."""
+    out: dict[str, tuple[str, int]] = {}
+    for lm in doc.landmarks:
+        x, y, phi, _, _ = lm.samples.best()
+        p = np.array([[x, y]])
+        best = None
+        for s in net.segments:
+            if abs(float(angle_diff_pi(phi, s.phi))) > np.radians(ASSIGN_ANGLE_DEG):
+                continue
+            off = float(s.offset(p)[0])
+            st = float(s.station(p)[0])
+            if abs(off) > ASSIGN_OFFSET_M or not (
+                s.s0 - ALONG_SLACK_M <= st <= s.s1 + ALONG_SLACK_M
+            ):
+                continue
+            if best is None or abs(off) < best[0]:
+                best = (abs(off), s.id, 1 if off > 0 else -1)
+        if best is not None:
+            out[lm.id] = (best[1], best[2])
+    return out
+
+
+def _samples(doc: Document, ids: list[str]) -> tuple[np.ndarray, ...]:
+    """All samples of landmarks, each landmark's weights summing to one."""
+    xs, ys, ps, ws = [], [], [], []
+    for lid in ids:
+        s = doc.landmark(lid).samples
+        xs.append(s.x)
+        ys.append(s.y)
+        ps.append(s.phi)
+        ws.append(s.weight / s.weight.sum())
+    return np.concatenate(xs), np.concatenate(ys), np.concatenate(ps), np.concatenate(ws)
+
+
+def hallway_evidence(
+    doc: Document, net: HallwayNetwork, assigned: dict[str, tuple[str, int]]
+) -> list[HallwayEvidence]:
+    """Each segment's walls, voted, and its width with how sure it is."""
+    by: dict[tuple[str, int], list[str]] = {}
+    for lid, key in sorted(assigned.items()):
+        by.setdefault(key, []).append(lid)
+    out = []
+    for s in net.segments:
+        ev = HallwayEvidence(s)
+        sides = [(side, by.get((s.id, side), [])) for side in (-1, 1)]
+        present = [(side, ids) for side, ids in sides if ids]
+        if len(present) == 2:
+            votes = vote_parallel([_samples(doc, ids) for _, ids in present], s.phi)
+            for (side, ids), v in zip(present, votes, strict=True):
+                ev.walls.append(SideWall(ids, v, s.id, side))
+            d = [float(offsets(*v.line.point(0.0), s.phi)) for v in votes]
+            width = abs(d[1] - d[0])
+            ev.width, ev.width_sd, ev.source = width, 0.1, "walls"
+        elif present:
+            side, ids = present[0]
+            v = vote_line(*_samples(doc, ids), s.phi)
+            ev.walls.append(SideWall(ids, v, s.id, side))
+            # The walls' distance from the walked centreline is about half the width.
+            half = abs(float(offsets(*v.line.point(0.0), s.phi)) - float(offsets(*s.centre, s.phi)))
+            ev.width, ev.width_sd, ev.source = 2 * half, 0.4, "wall+traces"
+        out.append(ev)
+    voted = [e.width for e in out if e.source == "walls" and MIN_WIDTH_M <= e.width <= MAX_WIDTH_M]
+    typical = (
+        float(np.median(voted)) if voted else float(np.clip(net.width, MIN_WIDTH_M, MAX_WIDTH_M))
+    )
+    for e in out:
+        if e.source == "traces" or not (MIN_WIDTH_M <= e.width <= MAX_WIDTH_M):
+            e.width, e.width_sd = typical, 0.5
+    return out
+
+
+def free_walls(
+    doc: Document,
+    assigned: dict[str, tuple[str, int]],
+    orientation_eps_deg: float = 10.0,
+    offset_eps_m: float = 1.2,
+) -> list[SideWall]:
+    """Walls of two or more landmarks that no hallway took: the paper's clustering (DBSCAN
+    on orientation, then on offset) and vote."""
+    rest = [lm for lm in doc.landmarks if lm.id not in assigned]
+    if len(rest) < 2:
+        return []
+    best = np.array([lm.samples.best()[:3] for lm in rest])
+    labels = cluster_orientations(best[:, 2], orientation_eps_deg)
+    out = []
+    for lab in sorted(set(labels.tolist())):
+        group = np.flatnonzero(labels == lab)
+        if len(group) < 2:
+            continue
+        phi0 = circular_mean_pi(best[group, 2])
+        d = offsets(best[group, 0], best[group, 1], phi0)
+        sub = cluster_offsets(d, offset_eps_m)
+        for s in sorted(set(sub.tolist())):
+            members = group[sub == s]
+            if len(members) < 2:
+                continue
+            ids = sorted(rest[k].id for k in members)
+            out.append(SideWall(ids, vote_line(*_samples(doc, ids), phi0)))
+    return out
+
+
+def wall_line(w: SideWall) -> Line:
+    """The voted line of a wall."""
+    return w.vote.line

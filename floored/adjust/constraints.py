@@ -1,0 +1,109 @@
+"""The constraints that accepted proposals become (the structure cues propose them).
+
+Each is a small frozen record with a stable ``key`` (the proposal's key) and a JSON form,
+so that the accepted set is saved with the document and the plan can be solved again
+from it. The plan is a function of the evidence and the *set* of accepted constraints,
+never of the order they were accepted in.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+
+@dataclass(frozen=True)
+class HallwayStraight:
+    """A hallway segment is straight, of width ``width`` (prior, with ``width_sd``)."""
+
+    key: str
+    segment: str
+    width: float
+    width_sd: float
+    kind: str = field(default="hallway", init=False)
+
+
+@dataclass(frozen=True)
+class WallLine:
+    """Landmarks lie on one straight wall: the voted line (``phi``, ``d``) in the input
+    frame, on side ``side`` (-1 right, +1 left) of hallway ``segment``, or a free wall
+    of its own when ``segment`` is None."""
+
+    key: str
+    landmarks: tuple[str, ...]
+    phi: float
+    d: float
+    segment: str | None = None
+    side: int = 0
+    kind: str = field(default="wall", init=False)
+
+
+@dataclass(frozen=True)
+class Angle:
+    """Two hallway segments meet at ``angle_deg`` (90 for a right angle; 45 or 135 for a
+    diagonal): the orientation of ``b`` minus that of ``a`` is ``turn_deg`` modulo 180."""
+
+    key: str
+    a: str
+    b: str
+    angle_deg: float
+    turn_deg: float
+    point: tuple[float, float] = (0.0, 0.0)
+    kind: str = field(default="angle", init=False)
+
+
+@dataclass(frozen=True)
+class RoomShape:
+    """A room takes a fitted shape at its door: ``ring`` is the fitted outline of its walk
+    in the input frame (grown by ``inset`` when placed: people walk inside the walls),
+    ``door_point`` where the walk left the door; circles also carry ``center`` and
+    ``radius``, rectangles their orientation ``angle_deg``."""
+
+    key: str
+    room: str
+    door: str
+    shape: str
+    ring: tuple[tuple[float, float], ...]
+    door_point: tuple[float, float]
+    inset: float = 0.0
+    angle_deg: float = 0.0
+    center: tuple[float, float] | None = None
+    radius: float | None = None
+    kind: str = field(default="room", init=False)
+
+
+Constraint = HallwayStraight | WallLine | Angle | RoomShape
+
+_KINDS: dict[str, type] = {
+    "hallway": HallwayStraight,
+    "wall": WallLine,
+    "angle": Angle,
+    "room": RoomShape,
+}
+
+
+def to_json(c: Constraint) -> dict[str, Any]:
+    """The JSON form of a constraint (tuples become lists)."""
+    return asdict(c)
+
+
+def from_json(data: dict[str, Any]) -> Constraint:
+    """A constraint from its JSON form (ValueError for an unknown kind or bad fields)."""
+    kind = data.get("kind")
+    cls = _KINDS.get(kind) if isinstance(kind, str) else None
+    if cls is None:
+        raise ValueError(f"unknown constraint kind {kind!r}")
+    fields = {k: v for k, v in data.items() if k != "kind"}
+    if cls is WallLine:
+        fields["landmarks"] = tuple(fields.get("landmarks", ()))
+    if cls is RoomShape:
+        fields["ring"] = tuple(tuple(p) for p in fields.get("ring", ()))
+        fields["door_point"] = tuple(fields["door_point"])
+        if fields.get("center") is not None:
+            fields["center"] = tuple(fields["center"])
+    if cls is Angle and "point" in fields:
+        fields["point"] = tuple(fields["point"])
+    try:
+        return cls(**fields)
+    except TypeError as exc:
+        raise ValueError(f"bad {kind} constraint: {exc}") from None

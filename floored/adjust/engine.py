@@ -1,0 +1,122 @@
+"""The review engine: accepted proposals are constraints, and the plan is their solution.
+
+One Qt-free engine serves ``floored optimize`` and the editor. The accepted constraints
+are kept in the document (``review.accepted``, their JSON forms), so a saved file can be
+solved again; :class:`ConstraintCommand` adds or removes constraints and re-solves, and
+its undo restores the earlier plan exactly. The plan is a function of the evidence and
+the accepted *set*: the same whatever the order of acceptance.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from floored.adjust.constraints import Constraint, from_json, to_json
+from floored.adjust.network import HallwayNetwork, build_network
+from floored.adjust.plan import build_plan, landmark_evidence
+from floored.adjust.solver import Solution, solve
+from floored.commands import Command
+from floored.mapping import build_uncorrected_map
+from floored.model import Document, FloorMap
+
+
+def network_of(doc: Document) -> HallwayNetwork:
+    """The document's hallway network, built once per set of traces (cached on it)."""
+    key = (id(doc.traces), len(doc.traces), sum(len(t.points) for t in doc.traces))
+    cached = doc.__dict__.get("_network")
+    if cached is not None and cached[0] == key:
+        return cached[1]
+    net = build_network(doc)
+    doc.__dict__["_network"] = (key, net)
+    return net
+
+
+def accepted_constraints(doc: Document) -> list[Constraint]:
+    """The accepted constraints saved in the document (unreadable entries skipped)."""
+    review = doc.extra.get("review")
+    raw = review.get("accepted") if isinstance(review, dict) else None
+    out = []
+    for item in raw if isinstance(raw, list) else []:
+        try:
+            out.append(from_json(item))
+        except (ValueError, KeyError, TypeError):
+            continue
+    return out
+
+
+def accepted_keys_of(doc: Document) -> set[str]:
+    """Keys of the accepted constraints."""
+    return {c.key for c in accepted_constraints(doc)}
+
+
+def _store(doc: Document, constraints: list[Constraint]) -> None:
+    review = doc.extra.setdefault("review", {})
+    if constraints:
+        review["accepted"] = [to_json(c) for c in sorted(constraints, key=lambda c: c.key)]
+    else:
+        review.pop("accepted", None)
+        if not review:
+            doc.extra.pop("review", None)
+
+
+@dataclass
+class Solved:
+    """A solved plan and what the solve says about it."""
+
+    plan: FloorMap
+    solution: Solution | None
+    notes: list[str]
+
+
+def solve_document(doc: Document, constraints: list[Constraint] | None = None) -> Solved:
+    """The plan for ``constraints`` (the document's accepted ones by default)."""
+    constraints = accepted_constraints(doc) if constraints is None else constraints
+    net = network_of(doc)
+    if not constraints or len(net.nodes) == 0:
+        return Solved(build_uncorrected_map(doc), None, [])
+    sol = solve(net, landmark_evidence(doc), constraints)
+    plan, notes = build_plan(doc, net, sol, constraints)
+    return Solved(plan, sol, notes)
+
+
+class ConstraintCommand(Command):
+    """Accept (or, with ``remove``, take back) constraints and solve the plan again."""
+
+    def __init__(self, text: str, constraints: list[Constraint], *, remove: bool = False):
+        self.text = text
+        self.constraints = list(constraints)
+        self.remove = remove
+        self._before: tuple[list[Constraint], FloorMap | None] | None = None
+        self._after: tuple[list[Constraint], FloorMap] | None = None
+        self.solved: Solved | None = None
+
+    def do(self, doc: Document) -> None:
+        if self._after is not None:  # redo: exactly the plan of the first time
+            self._before = (accepted_constraints(doc), doc.map)
+            _store(doc, self._after[0])
+            doc.map = self._after[1].clone()
+            return
+        current = accepted_constraints(doc)
+        self._before = (current, doc.map)
+        keys = {c.key for c in self.constraints}
+        kept = [c for c in current if c.key not in keys]
+        new = kept if self.remove else kept + self.constraints
+        solved = solve_document(doc, new)
+        self.solved = solved
+        _store(doc, new)
+        doc.map = solved.plan
+        self._after = (new, solved.plan.clone())
+
+    def undo(self, doc: Document) -> None:
+        assert self._before is not None
+        _store(doc, self._before[0])
+        doc.map = self._before[1]
+
+
+def merged(commands: list[Command], text: str) -> Command | None:
+    """One command for several accepts that are all constraint commands (one solve
+    instead of one per proposal), else None."""
+    if not commands or not all(isinstance(c, ConstraintCommand) and not c.remove for c in commands):
+        return None
+    constraints = [k for c in commands for k in c.constraints]  # type: ignore[attr-defined]
+    return ConstraintCommand(text, constraints)

@@ -1,0 +1,435 @@
+"""One global, robust least-squares adjustment of all accepted constraints.
+
+Unknowns: the deformation graph's node rotations and translations; for every hallway
+held straight its orientation, centreline offset, width and the offset of where people
+walk from its middle; for every free wall its orientation and offset. Residuals, each
+divided by its standard deviation (the ``SIGMA`` table) so they are comparable:
+
+- as-rigid-as-possible between neighbouring nodes (the warp is smooth, yet a turn may
+  kink it: the loss is robust);
+- the gauge: least total movement from the input, so the floor as a whole turns or
+  shifts only as far as the constraints ask, never onto one hallway's axis; the turn
+  of each straight hallway counts once per node (its length) and, being robust, as an
+  L1 cost: the floor keeps the median orientation of its walked hallways;
+- a straight hallway's nodes on its centreline and turned with it; its width near the
+  voted one;
+- a wall's landmarks (their voted positions, warped) on its line, at its orientation;
+  a hallway's wall is its side line, at half its width from the centreline;
+- two hallways at their accepted angle.
+
+``scipy.optimize.least_squares`` (trust region reflective) with a sparse Jacobian
+pattern, finite differences grouped by that pattern, and the soft-L1 loss so that one
+wrong constraint cannot drag the floor. The constraints are taken sorted by key and the
+solve always starts from the input, so the plan is a function of the accepted *set*.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy import sparse
+from scipy.optimize import least_squares
+
+from floored.adjust.constraints import Angle, Constraint, HallwayStraight, WallLine
+from floored.adjust.deformation import Binding, bind_along, bind_nearest, stack, warp_points
+from floored.adjust.network import HallwayNetwork
+from floored.structure.lines import angle_diff_pi
+
+SIGMA = {
+    "arap_m": 0.02,  # plus ARAP_PER_M of the edge length
+    "gauge_m": 10.0,
+    "gauge_rad": np.radians(0.033),
+    "centreline_m": 0.2,
+    "node_turn_rad": np.radians(1.0),
+    "walk_bias_m": 0.3,
+    "wall_m": 0.15,
+    "wall_rad": np.radians(1.0),
+    "angle_rad": np.radians(0.001),
+}
+"""Standard deviations of the residuals. The ARAP term allows a bend of about 0.6
+degrees per edge; walls are held to 15 cm (a landmark's own noise after voting). The
+rotation gauge is tight so that, under the soft-L1 loss, it is an L1 cost beyond a
+tenth of a degree: the floor's frame is the (length-weighted) *median* of its
+hallways' turns, so one skewed hallway, even the longest, turns alone instead of
+turning the floor with it. Accepted angles are tighter still, so that they win
+against the gauge (a squared corner is square)."""
+ARAP_PER_M = 0.01
+SOLVE_TOL = 1e-8
+"""Relative tolerances of the solve: below a millimetre on a floor of a kilometre, and
+a fifth of the iterations of 1e-10 for the same cost."""
+LOSS_SCALE = 3.0
+"""Residuals within 3 standard deviations count in full (soft-L1 beyond)."""
+
+
+@dataclass
+class LandmarkEvidence:
+    """Where a landmark is in the input (its best sample, or its voted wall's projection)
+    and its wall orientation there."""
+
+    xy: np.ndarray
+    phi: float
+
+
+@dataclass
+class HallwayFit:
+    """A straight hallway in the solved plan: centreline through ``centre`` + ``rho`` n at
+    orientation ``theta``; walls at +-width/2."""
+
+    segment: str
+    theta: float
+    centre: np.ndarray
+    rho: float
+    width: float
+    bias: float
+
+    def normal(self) -> np.ndarray:
+        return np.array([-np.sin(self.theta), np.cos(self.theta)])
+
+    def direction(self) -> np.ndarray:
+        return np.array([np.cos(self.theta), np.sin(self.theta)])
+
+    def origin(self) -> np.ndarray:
+        """A point on the centreline."""
+        return self.centre + self.rho * self.normal()
+
+
+@dataclass
+class WallFit:
+    """A solved wall line: through ``origin`` at orientation ``theta``."""
+
+    key: str
+    theta: float
+    origin: np.ndarray
+    segment: str | None
+    side: int
+
+
+@dataclass
+class Solution:
+    """The solved warp, hallways and walls, with how the solve went."""
+
+    rotation: np.ndarray
+    translation: np.ndarray
+    hallways: dict[str, HallwayFit]
+    walls: dict[str, WallFit]
+    landmark_binding: dict[str, Binding]
+    evidence: dict[str, LandmarkEvidence]
+    wall_of: dict[str, str]
+    """The wall constraint key each landmark is held by."""
+    seconds: float = 0.0
+    iterations: int = 0
+    cost: float = 0.0
+    ignored: list[str] = field(default_factory=list)
+
+
+def _wrap(a: np.ndarray) -> np.ndarray:
+    return angle_diff_pi(a, 0.0)
+
+
+class _Pattern:
+    """Rows of the Jacobian's sparsity pattern, collected as residuals are declared."""
+
+    def __init__(self) -> None:
+        self.rows: list[np.ndarray] = []
+        self.cols: list[np.ndarray] = []
+        self.n = 0
+
+    def add(self, cols: np.ndarray) -> None:
+        """Declare residual rows; ``cols`` is (rows, k) of the variables each uses."""
+        cols = np.asarray(cols, dtype=int)
+        if cols.size == 0:
+            return
+        cols = cols.reshape(len(cols), -1)
+        r = np.repeat(np.arange(self.n, self.n + len(cols)), cols.shape[1])
+        self.rows.append(r)
+        self.cols.append(cols.ravel())
+        self.n += len(cols)
+
+    def matrix(self, n_vars: int) -> sparse.csr_matrix:
+        if not self.rows:
+            return sparse.csr_matrix((0, n_vars))
+        r = np.concatenate(self.rows)
+        c = np.concatenate(self.cols)
+        m = sparse.coo_matrix((np.ones(len(r)), (r, c)), shape=(self.n, n_vars))
+        m.sum_duplicates()
+        m.data[:] = 1.0
+        return m.tocsr()
+
+
+def landmark_bindings(
+    net: HallwayNetwork,
+    evidence: dict[str, LandmarkEvidence],
+    walls: list[WallLine],
+) -> tuple[dict[str, Binding], dict[str, str]]:
+    """Each landmark's binding: along its hallway when a wall holds it there, else to
+    its nearest nodes."""
+    seg = {s.id: s for s in net.segments}
+    wall_of: dict[str, str] = {}
+    bindings: dict[str, Binding] = {}
+    for w in walls:
+        for lid in w.landmarks:
+            if lid in evidence and lid not in wall_of:
+                wall_of[lid] = w.key
+                if w.segment in seg:
+                    bindings[lid] = bind_along(seg[w.segment], evidence[lid].xy)
+    rest = sorted(lid for lid in evidence if lid not in bindings)
+    if rest:
+        nearest = bind_nearest(net.nodes, np.array([evidence[lid].xy for lid in rest]))
+        for k, lid in enumerate(rest):
+            bindings[lid] = Binding(nearest.nodes[k : k + 1], nearest.weights[k : k + 1])
+    return bindings, wall_of
+
+
+def solve(
+    net: HallwayNetwork,
+    landmarks: dict[str, LandmarkEvidence],
+    constraints: list[Constraint],
+) -> Solution:
+    """Solve the warp and the fitted structure for the accepted ``constraints``."""
+    start = time.perf_counter()
+    constraints = sorted(constraints, key=lambda c: c.key)
+    segs = {s.id: s for s in net.segments}
+    hallways = [c for c in constraints if isinstance(c, HallwayStraight) and c.segment in segs]
+    held = {c.segment for c in hallways}
+    hallways = list({c.segment: c for c in hallways}.values())
+    ignored = []
+    walls: list[WallLine] = []
+    for c in constraints:
+        if isinstance(c, WallLine):
+            if c.segment is not None and c.segment not in held:
+                ignored.append(c.key)  # a hallway's wall waits for its hallway
+            else:
+                walls.append(c)
+    angles = [c for c in constraints if isinstance(c, Angle) and c.a in held and c.b in held]
+    ignored += [c.key for c in constraints if isinstance(c, Angle) and c not in angles]
+
+    evidence = dict(landmarks)
+    for w in walls:  # the vote moves each landmark across onto its wall's line
+        u = np.array([np.cos(w.phi), np.sin(w.phi)])
+        n = np.array([-u[1], u[0]])
+        for lid in w.landmarks:
+            if lid in evidence:
+                p = evidence[lid].xy
+                evidence[lid] = LandmarkEvidence(p - (p @ n - w.d) * n, w.phi)
+    bindings, wall_of = landmark_bindings(net, evidence, walls)
+
+    g = net.nodes
+    n_nodes = len(g)
+    h_index = {c.segment: k for k, c in enumerate(hallways)}
+    free = [w for w in walls if w.segment is None]
+    f_index = {w.key: k for k, w in enumerate(free)}
+    A0, T0 = 0, n_nodes
+    H0 = 3 * n_nodes
+    F0 = H0 + 4 * len(hallways)
+    n_vars = F0 + 2 * len(free)
+
+    def a_col(i: np.ndarray) -> np.ndarray:
+        return A0 + np.asarray(i)
+
+    def tx_col(i: np.ndarray) -> np.ndarray:
+        return T0 + 2 * np.asarray(i)
+
+    pat = _Pattern()
+    # ARAP edges.
+    ei, ej = net.edges[:, 0], net.edges[:, 1]
+    e_len = np.hypot(*(g[ej] - g[ei]).T)
+    e_sd = SIGMA["arap_m"] + ARAP_PER_M * e_len
+    for p, q in ((ei, ej), (ej, ei)):
+        cols = np.column_stack([a_col(p), tx_col(p), tx_col(p) + 1, tx_col(q), tx_col(q) + 1])
+        pat.add(cols)  # x residual
+        pat.add(cols)  # y residual
+    # Gauge.
+    allnodes = np.arange(n_nodes)
+    pat.add(np.column_stack([tx_col(allnodes)]))
+    pat.add(np.column_stack([tx_col(allnodes) + 1]))
+    pat.add(np.column_stack([a_col(allnodes)]))
+    # Hallway nodes on their centrelines; node turns.
+    hn_node, hn_h = [], []
+    shared = np.bincount(
+        np.concatenate(
+            [np.asarray(s.nodes, dtype=int) for s in net.segments] or [np.zeros(0, int)]
+        ),
+        minlength=n_nodes,
+    )
+    for c in hallways:
+        for node in segs[c.segment].nodes:
+            hn_node.append(node)
+            hn_h.append(h_index[c.segment])
+    hn_node_a = np.asarray(hn_node, dtype=int)
+    hn_h_a = np.asarray(hn_h, dtype=int)
+    hcol = H0 + 4 * hn_h_a
+    pat.add(np.column_stack([tx_col(hn_node_a), tx_col(hn_node_a) + 1, hcol, hcol + 1, hcol + 3]))
+    turn_mask = shared[hn_node_a] == 1 if len(hn_node_a) else np.zeros(0, bool)
+    tn_node, tn_h = hn_node_a[turn_mask], hn_h_a[turn_mask]
+    pat.add(np.column_stack([a_col(tn_node), H0 + 4 * tn_h]))
+    pat.add(np.column_stack([H0 + 4 * hn_h_a]))  # hallway turn gauge, per node
+    h_all = np.arange(len(hallways))
+    pat.add(np.column_stack([H0 + 4 * h_all + 2]))  # width prior
+    pat.add(np.column_stack([H0 + 4 * h_all + 3]))  # walk bias prior
+    theta0 = np.array([segs[c.segment].phi for c in hallways])
+    centre = np.array([segs[c.segment].centre for c in hallways]).reshape(-1, 2)
+    w0 = np.array([c.width for c in hallways])
+    w_sd = np.array([max(c.width_sd, 0.02) for c in hallways])
+    # Wall landmarks.
+    wl_ids, wl_h, wl_f, wl_side, wl_theta = [], [], [], [], []
+    for w in walls:
+        for lid in w.landmarks:
+            if wall_of.get(lid) != w.key:
+                continue
+            wl_ids.append(lid)
+            wl_h.append(h_index[w.segment] if w.segment is not None else -1)
+            wl_f.append(f_index[w.key] if w.segment is None else -1)
+            wl_side.append(w.side)
+            wl_theta.append(evidence[lid].phi)
+    wl_bind = stack([bindings[lid] for lid in wl_ids])
+    wl_xy = np.array([evidence[lid].xy for lid in wl_ids]).reshape(-1, 2)
+    wl_h_a, wl_f_a = np.asarray(wl_h, dtype=int), np.asarray(wl_f, dtype=int)
+    wl_side_a = np.asarray(wl_side, dtype=float)
+    wl_theta_a = np.asarray(wl_theta, dtype=float)
+    on_h = wl_h_a >= 0
+    K = wl_bind.nodes.shape[1]
+    bind_cols = (
+        np.column_stack(
+            [a_col(wl_bind.nodes)] + [tx_col(wl_bind.nodes)] + [tx_col(wl_bind.nodes) + 1]
+        )
+        if len(wl_ids)
+        else np.zeros((0, 3 * K), dtype=int)
+    )
+    line_cols = (
+        np.where(
+            on_h[:, None],
+            (H0 + 4 * np.maximum(wl_h_a, 0))[:, None] + np.array([0, 1, 2]),
+            (F0 + 2 * np.maximum(wl_f_a, 0))[:, None] + np.array([0, 1, 1]),
+        )
+        if len(wl_ids)
+        else np.zeros((0, 3), dtype=int)
+    )
+    pat.add(np.column_stack([bind_cols, line_cols]))  # across
+    pat.add(np.column_stack([a_col(wl_bind.nodes), line_cols[:, :1]]))  # orientation
+    free_theta0 = np.array([w.phi for w in free])
+    free_centre = np.array(
+        [
+            np.mean([evidence[lid].xy for lid in w.landmarks if lid in evidence], axis=0)
+            for w in free
+        ]
+    ).reshape(-1, 2)
+    # Angles.
+    ang_a = np.array([h_index[c.a] for c in angles], dtype=int)
+    ang_b = np.array([h_index[c.b] for c in angles], dtype=int)
+    ang_turn = np.radians([c.turn_deg for c in angles])
+    pat.add(np.column_stack([H0 + 4 * ang_a, H0 + 4 * ang_b]))
+
+    def fun(x: np.ndarray) -> np.ndarray:
+        a = x[A0:T0]
+        t = x[T0:H0].reshape(-1, 2)
+        hv = x[H0:F0].reshape(-1, 4)
+        fv = x[F0:].reshape(-1, 2)
+        out = []
+        for p, q in ((ei, ej), (ej, ei)):
+            d = g[q] - g[p]
+            c, s = np.cos(a[p]), np.sin(a[p])
+            rx = c * d[:, 0] - s * d[:, 1] + g[p, 0] + t[p, 0] - g[q, 0] - t[q, 0]
+            ry = s * d[:, 0] + c * d[:, 1] + g[p, 1] + t[p, 1] - g[q, 1] - t[q, 1]
+            out += [rx / e_sd, ry / e_sd]
+        out += [t[:, 0] / SIGMA["gauge_m"], t[:, 1] / SIGMA["gauge_m"], a / SIGMA["gauge_rad"]]
+        th = theta0[hn_h_a] + hv[hn_h_a, 0]
+        moved = g[hn_node_a] + t[hn_node_a] - centre[hn_h_a]
+        off = -np.sin(th) * moved[:, 0] + np.cos(th) * moved[:, 1]
+        out.append((off - hv[hn_h_a, 1] - hv[hn_h_a, 3]) / SIGMA["centreline_m"])
+        out.append((a[tn_node] - hv[tn_h, 0]) / SIGMA["node_turn_rad"])
+        out.append(hv[hn_h_a, 0] / SIGMA["gauge_rad"])
+        out.append((hv[:, 2] - w0) / w_sd)
+        out.append(hv[:, 3] / SIGMA["walk_bias_m"])
+        if len(wl_ids):
+            pw, turn = warp_points(wl_bind, wl_xy, g, a, t)
+            hk, fk = np.maximum(wl_h_a, 0), np.maximum(wl_f_a, 0)
+            th_w = np.where(
+                on_h,
+                theta0[hk] + hv[hk, 0] if len(hv) else 0.0,
+                free_theta0[fk] + fv[fk, 0] if len(fv) else 0.0,
+            )
+            c0 = np.where(
+                on_h[:, None], centre[hk] if len(hv) else 0.0, free_centre[fk] if len(fv) else 0.0
+            )
+            rho = np.where(
+                on_h,
+                (hv[hk, 1] + 0.5 * wl_side_a * hv[hk, 2]) if len(hv) else 0.0,
+                fv[fk, 1] if len(fv) else 0.0,
+            )
+            rel = pw - c0
+            across = -np.sin(th_w) * rel[:, 0] + np.cos(th_w) * rel[:, 1] - rho
+            out.append(across / SIGMA["wall_m"])
+            out.append(_wrap(wl_theta_a + turn - th_w) / SIGMA["wall_rad"])
+        else:
+            out += [np.zeros(0), np.zeros(0)]
+        dth = (
+            (theta0[ang_b] + hv[ang_b, 0]) - (theta0[ang_a] + hv[ang_a, 0])
+            if len(angles)
+            else np.zeros(0)
+        )
+        out.append(_wrap(dth - ang_turn) / SIGMA["angle_rad"])
+        return np.concatenate(out)
+
+    x0 = np.zeros(n_vars)
+    if len(hallways):
+        x0[H0 + 2 : F0 : 4] = w0
+    jac = pat.matrix(n_vars)
+    result = None
+    if n_vars and pat.n:
+        result = least_squares(
+            fun,
+            x0,
+            jac_sparsity=jac,
+            method="trf",
+            loss="soft_l1",
+            f_scale=LOSS_SCALE,
+            x_scale="jac",
+            xtol=SOLVE_TOL,
+            ftol=SOLVE_TOL,
+            gtol=SOLVE_TOL,
+            max_nfev=200,
+        )
+        x = result.x
+    else:
+        x = x0
+    a = x[A0:T0]
+    t = x[T0:H0].reshape(-1, 2)
+    hv = x[H0:F0].reshape(-1, 4)
+    fv = x[F0:].reshape(-1, 2)
+    fits = {
+        c.segment: HallwayFit(
+            c.segment,
+            float(theta0[k] + hv[k, 0]),
+            centre[k].copy(),
+            float(hv[k, 1]),
+            float(hv[k, 2]),
+            float(hv[k, 3]),
+        )
+        for k, c in enumerate(hallways)
+    }
+    wall_fits: dict[str, WallFit] = {}
+    for w in walls:
+        if w.segment is not None:
+            h = fits[w.segment]
+            origin = h.origin() + 0.5 * w.side * h.width * h.normal()
+            wall_fits[w.key] = WallFit(w.key, h.theta, origin, w.segment, w.side)
+        else:
+            k = f_index[w.key]
+            th = float(free_theta0[k] + fv[k, 0])
+            n = np.array([-np.sin(th), np.cos(th)])
+            wall_fits[w.key] = WallFit(w.key, th, free_centre[k] + fv[k, 1] * n, None, 0)
+    return Solution(
+        rotation=a.copy(),
+        translation=t.copy(),
+        hallways=fits,
+        walls=wall_fits,
+        landmark_binding=bindings,
+        evidence=evidence,
+        wall_of=wall_of,
+        seconds=time.perf_counter() - start,
+        iterations=int(result.nfev) if result is not None else 0,
+        cost=float(result.cost) if result is not None else 0.0,
+        ignored=ignored,
+    )
