@@ -1,9 +1,11 @@
 """The canvas scene: one root item per layer, rebuilt from the model.
 
 Three kinds of content: the data, which never changes while a document is open
-(samples, traces, truth); the map, rebuilt after every command (hallways, rooms,
-walls, landmark estimates, corners, labels); and the review overlay (proposals and the
-highlighted one). Scene coordinates are model metres, y up; the view flips them.
+(samples, truth); the map, rebuilt after every command (hallways, rooms, walls,
+landmark estimates, corners, labels, and the traces, drawn in the plan's frame: warped
+with its adjustment, so that the walks line up with the adjusted hallways); and the
+review overlay (proposals and the highlighted one). Scene coordinates are model
+metres, y up; the view flips them.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from PySide6.QtWidgets import QGraphicsItem, QGraphicsPathItem, QGraphicsScene
 from shapely.geometry import Polygon as ShapelyPolygon
 from shapely.geometry.base import BaseGeometry
 
+from floored.adjust.plan import plan_traces
 from floored.app import style
 from floored.app.edit_items import EditSink, RoomItem, WallItem
 from floored.app.items import LabelItem, LayerRoot, MarkerItem
@@ -55,11 +58,13 @@ class MapScene(QGraphicsScene):
         self.samples: SamplesItem | None = None
         self._data_rect = QRectF()
         self._map_rect = QRectF()
+        self._trace_rect = QRectF()
 
     # -- building
 
     def set_data(self, doc: Document) -> None:
-        """Draw what does not change while the document is open."""
+        """Draw what does not change while the document is open (the traces follow the
+        plan: :meth:`set_traces`)."""
         for key in ("samples", "traces", "truth"):
             self.roots[key].clear()
         xs = [lm.samples.x for lm in doc.landmarks]
@@ -69,15 +74,8 @@ class MapScene(QGraphicsScene):
         self.samples = SamplesItem(x, y, style.SAMPLES.stroke)
         self.samples.setParentItem(self.roots["samples"])
         self.counts["samples"] = len(x)
-        for t in doc.traces:
-            item = QGraphicsPathItem(polyline_path(t.points), self.roots["traces"])
-            pen = style.TRACES.pen()
-            if t.kind == "room":
-                pen.setStyle(Qt.PenStyle.DotLine)
-            item.setPen(pen)
-            item.setAcceptedMouseButtons(Qt.MouseButton.NoButton)
-            item.setToolTip(f"Trace {t.id} ({t.kind})")
-        self.counts["traces"] = len(doc.traces)
+        self.counts["traces"] = 0
+        self._trace_rect = QRectF()
         self.counts["truth"] = 0
         if doc.truth is not None:
             for area in [*doc.truth.hallways, *doc.truth.rooms]:
@@ -93,6 +91,25 @@ class MapScene(QGraphicsScene):
             self.counts["truth"] = len(doc.truth.hallways) + len(doc.truth.rooms)
         self._data_rect = self.itemsBoundingRect()
         self.cache_items()
+
+    def set_traces(self, doc: Document, fmap: FloorMap | None) -> None:
+        """Draw the document's traces in the frame of ``fmap`` (warped by its adjustment;
+        as walked for a plan without one, such as the uncorrected map)."""
+        root = self.roots["traces"]
+        root.clear()
+        points = plan_traces(doc, fmap) if fmap is not None else [t.points for t in doc.traces]
+        mode = QGraphicsItem.CacheMode.DeviceCoordinateCache
+        for t, pts in zip(doc.traces, points):
+            item = QGraphicsPathItem(polyline_path(pts), root)
+            pen = style.TRACES.pen()
+            if t.kind == "room":
+                pen.setStyle(Qt.PenStyle.DotLine)
+            item.setPen(pen)
+            item.setAcceptedMouseButtons(Qt.MouseButton.NoButton)
+            item.setToolTip(f"Trace {t.id} ({t.kind})")
+            item.setCacheMode(mode)
+        self.counts["traces"] = len(doc.traces)
+        self._trace_rect = root.childrenBoundingRect()
 
     def set_map(
         self, fmap: FloorMap, editor: EditSink | None, kinds: dict[str, str] | None = None
@@ -239,7 +256,7 @@ class MapScene(QGraphicsScene):
 
     def content_rect(self) -> QRectF:
         """What 'fit' frames: the map and the data."""
-        rect = self._map_rect.united(self._data_rect)
+        rect = self._map_rect.united(self._data_rect).united(self._trace_rect)
         return rect if not rect.isEmpty() else QRectF(-10, -10, 20, 20)
 
     def selected_element(self) -> tuple[str, str] | None:

@@ -286,6 +286,7 @@ class MainWindow(QMainWindow):
         self._map_dirty = False
         fmap = self.session.uncorrected_map() if self.show_before else self.session.current_map()
         kinds = {lm.id: lm.kind for lm in self.session.doc.landmarks}
+        self.scene.set_traces(self.session.doc, fmap)  # in the plan's frame
         self.scene.set_map(fmap, None if self.show_before else self.editor, kinds)
         self.scene.set_scale(self.canvas.pixels_per_metre)
         self.layers_panel.set_counts(self.scene.counts, self._available)

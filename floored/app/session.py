@@ -14,6 +14,12 @@ from pathlib import Path
 from PySide6.QtCore import QObject, Signal, Slot
 from PySide6.QtGui import QUndoStack
 
+from floored.adjust.engine import (
+    ConstraintCommand,
+    accepted_constraints,
+    accepted_keys_of,
+    merged,
+)
 from floored.app.undo import ModelUndoCommand, accepted_keys
 from floored.commands import Command, MacroCommand, RejectCommand, rejected_keys
 from floored.cues.api import Proposal
@@ -115,15 +121,42 @@ class Session(QObject):
         return True
 
     def accept(self, proposals: list[Proposal], text: str | None = None) -> int:
-        """Accept proposals as one undo step, each fix seeing the ones before it.
+        """Accept proposals as one undo step.
 
-        Fixes that raise are skipped and reported; returns how many were accepted.
+        Every fix is built first. When they are all constraint commands they are merged
+        into one (:func:`floored.adjust.engine.merged`): the plan is solved once for the
+        whole batch. Otherwise (or when that one solve fails) each fix is done in turn,
+        each seeing the ones before it. Fixes that raise are skipped and reported;
+        returns how many were accepted.
         """
-        done: list[Command] = []
-        accepted: list[Proposal] = []
+        built: list[tuple[Proposal, Command]] = []
         for p in proposals:
             try:
-                command = p.fix()
+                built.append((p, p.fix()))
+            except Exception as exc:  # noqa: BLE001 - reported, the others go on
+                self.error.emit(f"accepting {p.key}: {one_line_error(exc)}")
+        if not built:
+            return 0
+        label = text or (
+            f"Accept: {built[0][0].message}"
+            if len(built) == 1
+            else f"Accept {len(built)} proposals"
+        )
+        step = merged([c for _, c in built], label)
+        if step is not None:
+            try:
+                step.do(self.doc)
+            except Exception as exc:  # noqa: BLE001 - retried one fix at a time below
+                if len(built) == 1:
+                    self.error.emit(f"accepting {built[0][0].key}: {one_line_error(exc)}")
+                    return 0
+            else:
+                self._push_done(step, label, [p for p, _ in built])
+                return len(built)
+        done: list[Command] = []
+        accepted: list[Proposal] = []
+        for p, command in built:
+            try:
                 command.do(self.doc)
             except Exception as exc:  # noqa: BLE001 - reported, the others go on
                 self.error.emit(f"accepting {p.key}: {one_line_error(exc)}")
@@ -133,41 +166,60 @@ class Session(QObject):
         if not done:
             return 0
         if len(done) == 1:
-            step: Command = done[0]
+            step = done[0]
             label = text or f"Accept: {accepted[0].message}"
         else:
             label = text or f"Accept {len(done)} proposals"
             step = MacroCommand(label, done)
+        self._push_done(step, label, accepted)
+        return len(done)
+
+    def _push_done(self, step: Command, label: str, accepted: list[Proposal]) -> None:
+        """Put a step that is already done on the stack. Proposals accepted as
+        constraints are accepted in the document itself; only the others are recorded
+        with the step (see :meth:`proposal_state`)."""
+        in_doc = accepted_keys_of(self.doc)
         self.stack.push(
             ModelUndoCommand(
                 self.doc,
                 step,
                 done=True,
                 text=label,
-                accepted=[p.key for p in accepted],
+                accepted=[p.key for p in accepted if p.key not in in_doc],
                 on_error=self.error.emit,
             )
         )
-        return len(done)
 
     def reject(self, proposal: Proposal) -> bool:
-        """Remember that ``proposal`` was rejected, as one undo step."""
-        return self.push(RejectCommand(proposal.key, text=f"Reject: {proposal.message}"))
+        """Remember that ``proposal`` was rejected, as one undo step; an accepted
+        proposal's constraint is taken out of the plan in the same step (re-solved
+        without it)."""
+        text = f"Reject: {proposal.message}"
+        reject = RejectCommand(proposal.key, text=text)
+        taken = [c for c in accepted_constraints(self.doc) if c.key == proposal.key]
+        if not taken:
+            return self.push(reject)
+        remove = ConstraintCommand(f"take back {proposal.key}", taken, remove=True)
+        return self.push(MacroCommand(text, [remove, reject]))
 
     # -- review state
 
     def proposal_state(self, key: str) -> str:
-        """``"accepted"``, ``"rejected"`` or ``"pending"``, from the undo stack and the
-        document, so undo and redo move the states exactly."""
+        """``"accepted"``, ``"rejected"`` or ``"pending"``, from the document (its
+        accepted constraints and rejected keys) and, for fixes that are not
+        constraints, the undo stack, so undo and redo move the states exactly."""
         if key in rejected_keys(self.doc):
             return "rejected"
-        if key in accepted_keys(self.stack):
+        if key in self._accepted_keys():
             return "accepted"
         return "pending"
 
     def review_states(self) -> tuple[set[str], set[str]]:
         """(accepted keys, rejected keys), for views that colour many proposals."""
-        return accepted_keys(self.stack), rejected_keys(self.doc)
+        return self._accepted_keys(), rejected_keys(self.doc)
+
+    def _accepted_keys(self) -> set[str]:
+        return accepted_keys_of(self.doc) | accepted_keys(self.stack)
 
     @Slot(bool)
     def _on_clean(self, _clean: bool) -> None:

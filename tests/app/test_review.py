@@ -173,6 +173,7 @@ def test_typing_in_a_parameter_box_does_not_review(qtbot, window):
 def test_builtin_cues_accept_everything_then_undo_is_byte_identical(qtbot, make_window, raw_doc):
     import pytest
 
+    from floored.adjust.engine import accepted_keys_of
     from floored.registry import Registry
 
     registry = Registry.discover()
@@ -184,10 +185,16 @@ def test_builtin_cues_accept_everything_then_undo_is_byte_identical(qtbot, make_
     panel = window.proposals_panel
     assert panel.proposals()
     panel.threshold.setValue(0.0)
-    panel.accept_all_button.click()
+    panel.accept_all_button.click()  # one merged constraint step: one solve
     assert window.session.stack.count() == 1
-    assert dumps_document(window.session.doc) != before
+    assert not window.last_error
+    after = dumps_document(window.session.doc)
+    assert after != before
+    assert accepted_keys_of(window.session.doc) == {p.key for p in panel.proposals()}
+    assert all(panel.state(p) == "accepted" for p in panel.proposals())
     window.act_undo.trigger()
     assert dumps_document(window.session.doc) == before
+    assert all(panel.state(p) == "pending" for p in panel.proposals())
     window.act_redo.trigger()
-    assert all(panel.state(p) == "accepted" for p in panel.proposals()) or window.last_error
+    assert dumps_document(window.session.doc) == after
+    assert all(panel.state(p) == "accepted" for p in panel.proposals())

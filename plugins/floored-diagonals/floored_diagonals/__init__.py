@@ -7,6 +7,6 @@ plugins`` find it with no configuration.
 
 from floored_diagonals.cue import DiagonalCorners
 
-__version__ = "1.0.0"
+__version__ = "2.0.0"
 
 __all__ = ["DiagonalCorners", "__version__"]
