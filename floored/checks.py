@@ -24,7 +24,7 @@ from scipy.sparse.csgraph import connected_components
 from shapely.geometry import LineString, Point
 from shapely.geometry.base import BaseGeometry
 
-from floored.geometry import hallway_polygon, polygon_parts, room_polygon, union
+from floored.geometry import hallway_polygon, intersection, polygon_parts, room_polygon, union
 from floored.model import Document, FloorMap
 
 ERROR = "error"
@@ -295,19 +295,14 @@ def _landmark_moves(doc: Document, plan: FloorMap, problems: list[Problem]) -> t
 
 def _intersections(a: np.ndarray, b: np.ndarray | BaseGeometry) -> np.ndarray:
     """Element-wise a & b, robust to GEOS topology errors on near-degenerate rings
-    (retried one by one, snapped to a millimetre grid, as geometry.intersection_area)."""
+    (retried one by one with :func:`floored.geometry.intersection`)."""
     try:
         return shapely.intersection(a, b)
     except shapely.errors.GEOSException:
         bs = np.broadcast_to(np.asarray(b, dtype=object), a.shape)
         out = np.empty(len(a), dtype=object)
         for k, (ga, gb) in enumerate(zip(a, bs)):
-            try:
-                out[k] = ga.intersection(gb)
-            except shapely.errors.GEOSException:
-                ga = shapely.set_precision(shapely.make_valid(ga), 1e-3)
-                gb = shapely.set_precision(shapely.make_valid(gb), 1e-3)
-                out[k] = ga.intersection(gb)
+            out[k] = intersection(ga, gb)
         return out
 
 

@@ -85,12 +85,17 @@ def circle_ring(cx: float, cy: float, r: float, n: int = 72) -> np.ndarray:
     return np.column_stack([cx + r * np.cos(a), cy + r * np.sin(a)])
 
 
-def intersection_area(a: BaseGeometry, b: BaseGeometry) -> float:
-    """Area of a & b, robust to the near-degenerate rings that rotated and buffered
-    outlines produce: on a GEOS topology error both are snapped to a millimetre grid."""
+def intersection(a: BaseGeometry, b: BaseGeometry) -> BaseGeometry:
+    """a & b, robust to the near-degenerate rings that rotated and buffered outlines
+    produce: on a GEOS topology error both are snapped to a millimetre grid."""
     try:
-        return float(a.intersection(b).area)
+        return a.intersection(b)
     except shapely.errors.GEOSException:
         a = shapely.set_precision(shapely.make_valid(a), 1e-3)
         b = shapely.set_precision(shapely.make_valid(b), 1e-3)
-        return float(a.intersection(b).area)
+        return a.intersection(b)
+
+
+def intersection_area(a: BaseGeometry, b: BaseGeometry) -> float:
+    """Area of a & b (see :func:`intersection`)."""
+    return float(intersection(a, b).area)

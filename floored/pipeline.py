@@ -10,13 +10,17 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from floored.commands import History, MacroCommand, rejected_keys
 from floored.cues.api import Canceled, Cue, Feedback, Proposal
 from floored.errors import one_line_error
+from floored.mapping import current_map
 from floored.model import Document
 from floored.registry import Registry
+
+if TYPE_CHECKING:
+    from floored.checks import Checks
 
 
 @dataclass
@@ -43,8 +47,8 @@ class Report:
     """Every cue's run, in order."""
 
     runs: list[CueRun] = field(default_factory=list)
-    checks_before: Any = None
-    checks_after: Any = None
+    checks_before: Checks | None = None
+    checks_after: Checks | None = None
 
     @property
     def ok(self) -> bool:
@@ -125,7 +129,6 @@ def optimize(
     ``cue_ids`` picks and orders nothing: the registry's order (walls, corners, rooms,
     then plugins) always holds.
     """
-    from floored.adjust.engine import solve_document
     from floored.checks import check_plan
 
     feedback = feedback or Feedback()
@@ -135,7 +138,7 @@ def optimize(
     if cue_ids is not None:
         records = [r for r in records if r.id in cue_ids]
     report = Report()
-    report.checks_before = check_plan(doc, doc.map or solve_document(doc, []).plan)
+    report.checks_before = checks = check_plan(doc, current_map(doc))
     for i, record in enumerate(records):
         assert record.cue_class is not None
         cue_class = record.cue_class
@@ -156,50 +159,49 @@ def optimize(
                     break
             start = time.perf_counter()
             try:
-                _accept_guarded(doc, history, chosen, run)
+                checks = _accept_guarded(doc, history, chosen, run, checks)
             except Exception as exc:  # noqa: BLE001 - report the fix that failed
                 run.error = f"accepting: {one_line_error(exc)}"
             run.solve_seconds = time.perf_counter() - start
         report.runs.append(run)
-    report.checks_after = check_plan(doc, doc.map or solve_document(doc, []).plan)
+    report.checks_after = checks
     feedback.progress(1.0)
     return report
 
 
-def _accept_guarded(doc: Document, history: History, chosen: list[Proposal], run: CueRun) -> None:
+def _accept_guarded(
+    doc: Document, history: History, chosen: list[Proposal], run: CueRun, before: Checks
+) -> Checks:
     """Accept ``chosen`` as one step unless that makes the plan's own checks clearly
-    worse; then one at a time, declining each proposal that makes them worse."""
-    from floored.adjust.engine import merged, solve_document
+    worse than ``before``; then one at a time, declining each proposal that makes them
+    worse. Returns the checks of the plan it leaves."""
+    from floored.adjust.engine import merged
     from floored.checks import check_plan
 
     if not chosen:
-        return
+        return before
     commands = [p.fix() for p in chosen]
-    before = check_plan(doc, doc.map or solve_document(doc, []).plan)
-    step = merged(commands, f"accept {len(chosen)} {run.cue_id} proposals")
-    if step is None:
-        step = MacroCommand(f"accept {len(chosen)} {run.cue_id} proposals", commands)
-    history.push(step)
-    assert doc.map is not None
-    rooms = any(p.kind == "room" for p in chosen)
-    worse = _judged(check_plan(doc, doc.map), before, rooms)
-    if worse is None:
+    text = f"accept {len(chosen)} {run.cue_id} proposals"
+    history.push(merged(commands, text) or MacroCommand(text, commands))
+    after = check_plan(doc, current_map(doc))
+    if _judged(after, before, any(p.kind == "room" for p in chosen)) is None:
         run.accepted = len(chosen)
-        return
+        return after
     history.undo()
     for proposal in sorted(chosen, key=lambda p: p.key):
-        base = check_plan(doc, doc.map or solve_document(doc, []).plan)
         history.push(proposal.fix())
-        assert doc.map is not None
-        worse = _judged(check_plan(doc, doc.map), base, proposal.kind == "room")
+        after = check_plan(doc, current_map(doc))
+        worse = _judged(after, before, proposal.kind == "room")
         if worse is None:
             run.accepted += 1
+            before = after
         else:
             history.undo()
             run.declined.append(f"{proposal.key}: {worse}")
+    return before
 
 
-def _judged(after: Any, before: Any, rooms: bool) -> str | None:
+def _judged(after: Checks, before: Checks, rooms: bool) -> str | None:
     """What got clearly worse. Hallway, wall and corner proposals are judged on the
     hallways (trace coverage, connectivity): until the rooms are reshaped, rooms drawn
     as walked follow their doors into overlaps that the room proposals then resolve."""

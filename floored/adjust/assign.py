@@ -20,7 +20,7 @@ import numpy as np
 from floored.adjust.network import HallwayNetwork, Segment
 from floored.model import Document
 from floored.structure.clustering import cluster_offsets, cluster_orientations
-from floored.structure.lines import Line, angle_diff_pi, circular_mean_pi, offsets
+from floored.structure.lines import angle_diff_pi, circular_mean_pi, offsets
 from floored.structure.voting import Vote, vote_line, vote_parallel
 
 ASSIGN_ANGLE_DEG = 20.0
@@ -156,8 +156,3 @@ def free_walls(
             ids = sorted(rest[k].id for k in members)
             out.append(SideWall(ids, vote_line(*_samples(doc, ids), phi0)))
     return out
-
-
-def wall_line(w: SideWall) -> Line:
-    """The voted line of a wall."""
-    return w.vote.line

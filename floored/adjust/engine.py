@@ -45,8 +45,15 @@ def accepted_constraints(doc: Document) -> list[Constraint]:
 
 
 def accepted_keys_of(doc: Document) -> set[str]:
-    """Keys of the accepted constraints."""
-    return {c.key for c in accepted_constraints(doc)}
+    """Keys of the accepted constraints (read without building them: views ask this
+    for every proposal they draw)."""
+    review = doc.extra.get("review")
+    raw = review.get("accepted") if isinstance(review, dict) else None
+    return {
+        item["key"]
+        for item in (raw if isinstance(raw, list) else [])
+        if isinstance(item, dict) and isinstance(item.get("key"), str)
+    }
 
 
 def _store(doc: Document, constraints: list[Constraint]) -> None:

@@ -123,15 +123,22 @@ class HallwayNetwork:
 
     def segment(self, segment_id: str) -> Segment:
         """The segment with this id (KeyError when there is none)."""
-        for s in self.segments:
-            if s.id == segment_id:
-                return s
-        raise KeyError(segment_id)
+        by_id = self.__dict__.get("_by_id")
+        if by_id is None or len(by_id) != len(self.segments):
+            by_id = {s.id: s for s in self.segments}
+            self.__dict__["_by_id"] = by_id
+        return by_id[segment_id]
 
-    @property
-    def index(self) -> dict[str, int]:
-        """Segment positions by id."""
-        return {s.id: i for i, s in enumerate(self.segments)}
+    def segments_at(self, node: int) -> list[str]:
+        """Ids of the segments that pass through a node (two or more at a junction)."""
+        at = self.__dict__.get("_at")
+        if at is None:
+            at = {}
+            for s in self.segments:
+                for n in s.nodes:
+                    at.setdefault(n, []).append(s.id)
+            self.__dict__["_at"] = at
+        return at.get(node, [])
 
 
 def rdp_indices(points: np.ndarray, tolerance: float) -> list[int]:
@@ -345,8 +352,7 @@ def find_junctions(
 
 def build_network(doc: Document, params: NetworkParams | None = None) -> HallwayNetwork:
     """The hallway network of a document's hallway traces (deterministic)."""
-    from floored.mapping import build_uncorrected_map
-    from floored.mapping.uncorrected import estimate_hallway_width
+    from floored.mapping.uncorrected import best_estimates, estimate_hallway_width
 
     params = params or NetworkParams()
     runs, loose = walk_runs(doc, params)
@@ -365,7 +371,7 @@ def build_network(doc: Document, params: NetworkParams | None = None) -> Hallway
     for k, s in enumerate(raw, start=1):
         s.id = f"S{k}"
     hallway_traces = [t for t in doc.traces if t.kind == "hallway"]
-    width = estimate_hallway_width(hallway_traces, build_uncorrected_map(doc).landmarks)
+    width = estimate_hallway_width(hallway_traces, best_estimates(doc))
     return _with_nodes(raw, find_junctions(raw, params), loose, width, params)
 
 

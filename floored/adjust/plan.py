@@ -25,7 +25,7 @@ from floored.adjust.deformation import bind_nearest, warp_points
 from floored.adjust.network import HallwayNetwork
 from floored.adjust.solver import HallwayFit, LandmarkEvidence, Solution
 from floored.geometry import exterior_ring, polygon_parts, ring_polygon, union
-from floored.mapping.uncorrected import SIMPLIFY
+from floored.mapping.uncorrected import SIMPLIFY, best_estimates, room_walks
 from floored.model import Corner, Document, FloorMap, Hallway, LandmarkEstimate, Room, Wall
 from floored.structure.lines import angle_diff_pi
 from floored.structure.rooms import place_room
@@ -37,11 +37,7 @@ DEAD_END_M = 0.3
 
 def landmark_evidence(doc: Document) -> dict[str, LandmarkEvidence]:
     """Every landmark's best sample: the paper's input estimate."""
-    out = {}
-    for lm in doc.landmarks:
-        x, y, phi, _, _ = lm.samples.best()
-        out[lm.id] = LandmarkEvidence(np.array([x, y]), phi)
-    return out
+    return {e.id: LandmarkEvidence(np.array([e.x, e.y]), e.phi) for e in best_estimates(doc)}
 
 
 def warp_free_points(sol: Solution, net: HallwayNetwork, points: np.ndarray) -> np.ndarray:
@@ -93,14 +89,16 @@ def _extent(net: HallwayNetwork, sol: Solution, h: HallwayFit) -> tuple[float, f
     seg = net.segment(h.segment)
     moved = net.nodes[seg.nodes] + sol.translation[seg.nodes]
     s = (moved - h.origin()) @ h.direction()
-    ends = []
-    for k, value in ((int(np.argmin(s)), float(s.min())), (int(np.argmax(s)), float(s.max()))):
-        node = seg.nodes[k]
-        others = [o for o in net.segments if o.id != seg.id and node in o.nodes]
-        widths = [sol.hallways[o.id].width for o in others if o.id in sol.hallways]
-        reach = 0.5 * max(widths) if widths else (0.5 * h.width if others else DEAD_END_M)
-        ends.append(value - reach if value == s.min() else value + reach)
-    return ends[0], ends[1]
+
+    def reach(k: int) -> float:
+        """How far past its end node a hallway goes: to the far wall of the hallway it
+        meets there, or just past the last step at a dead end."""
+        others = [o for o in net.segments_at(seg.nodes[k]) if o != seg.id]
+        widths = [sol.hallways[o].width for o in others if o in sol.hallways]
+        return 0.5 * max(widths) if widths else (0.5 * h.width if others else DEAD_END_M)
+
+    lo, hi = int(np.argmin(s)), int(np.argmax(s))
+    return float(s[lo]) - reach(lo), float(s[hi]) + reach(hi)
 
 
 def _rectangle(h: HallwayFit, s0: float, s1: float) -> np.ndarray:
@@ -235,20 +233,11 @@ def _rooms(
     """Every room with a walk: its accepted shape, or its walked outline, at its door."""
     est = {e.id: e for e in landmarks}
     shapes = {c.room: c for c in constraints if isinstance(c, RoomShape)}
-    walks: dict[str, object] = {}
-    for t in doc.traces:
-        if (
-            t.kind == "room"
-            and t.room
-            and (
-                t.room not in walks or len(t.points) > len(walks[t.room].points)  # type: ignore[attr-defined]
-            )
-        ):
-            walks[t.room] = t
+    walks = room_walks(doc)
     rooms = []
     for room_id in sorted(walks):
         t = walks[room_id]
-        door = est.get(t.door or "")  # type: ignore[attr-defined]
+        door = est.get(t.door or "")
         if door is None:
             continue
         raw_phi = doc.landmark(door.id).samples.best()[2]
@@ -271,7 +260,7 @@ def _rooms(
             )
             rooms.append(placed.room)
             continue
-        pts = np.asarray(t.points, dtype=np.float64)  # type: ignore[attr-defined]
+        pts = np.asarray(t.points, dtype=np.float64)
         ca, sa = np.cos(turn), np.sin(turn)
         rel = pts - pts[0]
         moved = np.column_stack([ca * rel[:, 0] - sa * rel[:, 1], sa * rel[:, 0] + ca * rel[:, 1]])

@@ -16,6 +16,7 @@ from shapely.geometry import Polygon
 from floored.adjust.constraints import RoomShape
 from floored.adjust.engine import ConstraintCommand
 from floored.cues import Cue, Feedback, Param, Proposal
+from floored.mapping.uncorrected import room_walks
 from floored.model import Document, Trace
 from floored.structure.shapes import fit_room_shape
 
@@ -54,21 +55,11 @@ class RoomShapes(Cue):
     )
 
     def run(self, doc: Document, params: dict[str, Any], feedback: Feedback) -> list[Proposal]:
-        traces: dict[str, Trace] = {}
-        for t in doc.traces:
-            if (
-                t.kind == "room"
-                and t.room
-                and t.door
-                and (t.room not in traces or len(t.points) > len(traces[t.room].points))
-            ):
-                traces[t.room] = t
         known = {lm.id for lm in doc.landmarks}
+        traces = {r: t for r, t in room_walks(doc).items() if t.door in known}
         proposals = []
         for k, (room_id, trace) in enumerate(sorted(traces.items())):
             feedback.check()
-            if trace.door not in known:
-                continue
             proposals.append(self._proposal(room_id, trace, params))
             feedback.progress((k + 1) / len(traces))
         return proposals

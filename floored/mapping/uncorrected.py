@@ -42,6 +42,15 @@ def current_map(doc: Document) -> FloorMap:
     return doc.map if doc.map is not None else build_uncorrected_map(doc)
 
 
+def best_estimates(doc: Document) -> list[LandmarkEstimate]:
+    """Each landmark's highest-weight sample: the input's estimate of it."""
+    out = []
+    for lm in doc.landmarks:
+        x, y, phi, _, _ = lm.samples.best()
+        out.append(LandmarkEstimate(id=lm.id, x=x, y=y, phi=phi))
+    return out
+
+
 def build_uncorrected_map(doc: Document) -> FloorMap:
     """Build the uncorrected map of ``doc`` from its landmarks and traces."""
     estimates, walls = [], []
@@ -100,16 +109,21 @@ def trace_hallways(traces: list[Trace], width: float) -> list[Hallway]:
     return hallways
 
 
-def trace_rooms(doc: Document, estimates: list[LandmarkEstimate]) -> list[Room]:
-    """One room per room id: the outline of its longest trace, started at its door."""
-    best = {e.id: (e.x, e.y) for e in estimates}
+def room_walks(doc: Document) -> dict[str, Trace]:
+    """Each room's longest walk (the one that best shows its outline), by room id."""
     by_room: dict[str, Trace] = {}
     for t in doc.traces:
         if t.kind == "room" and t.room is not None:
             if t.room not in by_room or len(t.points) > len(by_room[t.room].points):
                 by_room[t.room] = t
+    return by_room
+
+
+def trace_rooms(doc: Document, estimates: list[LandmarkEstimate]) -> list[Room]:
+    """One room per room id: the outline of its longest trace, started at its door."""
+    best = {e.id: (e.x, e.y) for e in estimates}
     rooms = []
-    for room_id, t in by_room.items():
+    for room_id, t in room_walks(doc).items():
         points = t.points
         if t.door in best:
             points = points - points[0] + np.asarray(best[t.door])

@@ -43,7 +43,7 @@ def straight(doc):
 def test_a_squared_loop_closes_with_no_gap_at_its_junctions():
     doc = parse_document(walked_floor(LOOP, shear(0.05)))  # every corner 87 degrees
     report = optimize(doc, registry(CollinearWalls, RightAngleCorners))
-    assert [r.accepted for r in report.runs] == [12, 4] or report.runs[1].accepted == 4
+    assert report.runs[1].accepted == 4 and not report.runs[1].declined
     halls = straight(doc)
     assert len(halls) == 4 and len(doc.map.corners) == 4
     for c in doc.map.corners:
