@@ -18,6 +18,7 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
+import shapely
 from shapely import affinity
 from shapely.geometry.base import BaseGeometry
 
@@ -132,8 +133,7 @@ def evaluate_map(floor_map: FloorMap, truth: Truth, doc: Document | None = None)
     align = best_rigid_alignment(built_all, true_all)
 
     def moved(geom: BaseGeometry) -> BaseGeometry:
-        turned = affinity.rotate(geom, align["rotation_deg"], origin=(align["cx"], align["cy"]))
-        return affinity.translate(turned, align["dx"], align["dy"])
+        return aligned_geometry(geom, align)
 
     aligned = moved(built_all)
 
@@ -163,6 +163,15 @@ def evaluate_map(floor_map: FloorMap, truth: Truth, doc: Document | None = None)
         orientation_errors=ori,
         missing_landmarks=missing,
     )
+
+
+def aligned_geometry(geom: BaseGeometry, align: dict[str, float]) -> BaseGeometry:
+    """``geom`` turned and moved by an alignment. Turning valid polygons whose parts
+    nearly touch can make them overlap by a rounding error, and GEOS then measures
+    intersections larger than either area (a recall of 101%): the result is repaired."""
+    turned = affinity.rotate(geom, align["rotation_deg"], origin=(align["cx"], align["cy"]))
+    shifted = affinity.translate(turned, align["dx"], align["dy"])
+    return shifted if shifted.is_valid else shapely.make_valid(shifted)
 
 
 def _aligned_errors(floor_map: FloorMap, truth: Truth, moved) -> np.ndarray:  # noqa: ANN001

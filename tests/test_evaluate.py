@@ -78,3 +78,41 @@ def test_landmarks_missing_from_the_map_are_listed(doc_dict):
     ev = evaluate_map(FloorMap(landmarks=[LandmarkEstimate("L1", 5, 1.2, 0)]), truth)
     assert ev.missing_landmarks == ["L2"]
     assert ev.location_error_m.n == 1
+
+
+def test_an_aligned_map_stays_valid_when_turning_makes_its_parts_overlap():
+    # Two parts of an optimised office plan (seed 2) that nearly share an edge: turned by
+    # the alignment, they overlap by a rounding error and the whole-map recall came out
+    # at 101%.
+    from shapely.geometry import MultiPolygon, Polygon
+
+    from floored.evaluate import aligned_geometry
+
+    a = Polygon(
+        [
+            (36.4679337461088, 43.857411585859836),
+            (36.4679337461088, 45.91133711129868),
+            (40.4679337461088, 45.91133711129868),
+            (40.4679337461088, 43.96526263673757),
+        ]
+    )
+    b = Polygon(
+        [
+            (38.4679337461088, 43.9113371112987),
+            (38.521859523478106, 41.91133711129868),
+            (36.4679337461088, 41.91133711129868),
+            (36.4679337461088, 43.857411585859836),
+        ]
+    )
+    built = MultiPolygon([a, b])
+    assert built.is_valid
+    align = {
+        "rotation_deg": -1.875,
+        "cx": 45.42286459379419,
+        "cy": 26.672759113582114,
+        "dx": 0.0,
+        "dy": 0.0,
+    }
+    moved = aligned_geometry(built, align)
+    assert moved.is_valid
+    assert moved.intersection(moved.envelope).area <= moved.area + 1e-9
