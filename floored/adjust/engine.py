@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from floored.adjust.constraints import Constraint, from_json, to_json
+from floored.adjust.constraints import Constraint, RoomShape, from_json, to_json
 from floored.adjust.network import HallwayNetwork, build_network
 from floored.adjust.plan import build_plan, landmark_evidence
 from floored.adjust.solver import Solution, solve
@@ -81,9 +81,26 @@ def solve_document(doc: Document, constraints: list[Constraint] | None = None) -
     net = network_of(doc)
     if not constraints or len(net.nodes) == 0:
         return Solved(build_uncorrected_map(doc), None, [])
-    sol = solve(net, landmark_evidence(doc), constraints)
+    sol = _solution(doc, net, constraints)
     plan, notes = build_plan(doc, net, sol, constraints)
     return Solved(plan, sol, notes)
+
+
+SOLUTIONS_KEPT = 8
+"""Solutions remembered per document: accepting a room shape, or undoing and redoing,
+needs no new solve."""
+
+
+def _solution(doc: Document, net: HallwayNetwork, constraints: list[Constraint]) -> Solution:
+    """The solve for the constraints that enter it (room shapes do not: they are placed
+    on the solved plan), remembered for the same network and set."""
+    key = (id(net), frozenset(c for c in constraints if not isinstance(c, RoomShape)))
+    cache: dict = doc.__dict__.setdefault("_solutions", {})
+    if key not in cache:
+        if len(cache) >= SOLUTIONS_KEPT:
+            cache.pop(next(iter(cache)))
+        cache[key] = solve(net, landmark_evidence(doc), constraints)
+    return cache[key]
 
 
 class ConstraintCommand(Command):

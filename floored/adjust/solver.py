@@ -147,15 +147,59 @@ class _Pattern:
         self.cols.append(cols.ravel())
         self.n += len(cols)
 
-    def matrix(self, n_vars: int) -> sparse.csr_matrix:
+    def matrix(self, n_vars: int, remap: np.ndarray | None = None) -> sparse.csr_matrix:
+        """The pattern; ``remap`` sends each variable to the one it is tied to."""
         if not self.rows:
             return sparse.csr_matrix((0, n_vars))
         r = np.concatenate(self.rows)
         c = np.concatenate(self.cols)
+        if remap is not None:
+            c = remap[c]
         m = sparse.coo_matrix((np.ones(len(r)), (r, c)), shape=(self.n, n_vars))
         m.sum_duplicates()
         m.data[:] = 1.0
         return m.tocsr()
+
+
+def _tie_orientations(
+    angles: list[Angle], h_index: dict[str, int], theta0: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, list[Angle]]:
+    """For each held hallway, the hallway whose orientation it follows (``root``) and the
+    constant ``tie`` so that its turn is the root's plus ``tie``; and the angles left as
+    residuals (those closing a loop: kept only if they disagree with the tree)."""
+    n = len(theta0)
+    root = np.arange(n)
+    tie = np.zeros(n)
+    adj: dict[int, list[tuple[int, float]]] = {i: [] for i in range(n)}
+    for c in angles:
+        a, b = h_index[c.a], h_index[c.b]
+        turn = np.radians(c.turn_deg)
+        adj[a].append((b, turn))
+        adj[b].append((a, -turn))
+    seen = np.zeros(n, dtype=bool)
+    orient = theta0.astype(float).copy()  # the tied orientation, relative to its root's
+    for start in range(n):
+        if seen[start]:
+            continue
+        seen[start] = True
+        queue = [start]
+        while queue:
+            i = queue.pop()
+            for j, turn in adj[i]:
+                if not seen[j]:
+                    seen[j] = True
+                    root[j] = start
+                    orient[j] = orient[i] + turn
+                    # The follower's turn from its own input direction, given the root's.
+                    tie[j] = float(angle_diff_pi(orient[j] - theta0[j], 0.0))
+                    queue.append(j)
+    loose = []
+    for c in angles:
+        a, b = h_index[c.a], h_index[c.b]
+        closing = (theta0[b] + tie[b]) - (theta0[a] + tie[a]) - np.radians(c.turn_deg)
+        if abs(float(angle_diff_pi(closing, 0.0))) > np.radians(0.01):
+            loose.append(c)
+    return root, tie, loose
 
 
 def landmark_bindings(
@@ -315,16 +359,22 @@ def solve(
             for w in free
         ]
     ).reshape(-1, 2)
-    # Angles.
-    ang_a = np.array([h_index[c.a] for c in angles], dtype=int)
-    ang_b = np.array([h_index[c.b] for c in angles], dtype=int)
-    ang_turn = np.radians([c.turn_deg for c in angles])
+    # Angles: hallways joined by accepted angles turn together, exactly (their
+    # orientations are one unknown plus fixed turns); an angle that closes a loop
+    # inconsistently with the others stays a residual.
+    root, tie, loose = _tie_orientations(angles, h_index, theta0)
+    ang_a = np.array([h_index[c.a] for c in loose], dtype=int)
+    ang_b = np.array([h_index[c.b] for c in loose], dtype=int)
+    ang_turn = np.radians([c.turn_deg for c in loose])
     pat.add(np.column_stack([H0 + 4 * ang_a, H0 + 4 * ang_b]))
+    remap = np.arange(n_vars)
+    remap[H0 + 4 * np.arange(len(hallways))] = H0 + 4 * root
 
     def fun(x: np.ndarray) -> np.ndarray:
         a = x[A0:T0]
         t = x[T0:H0].reshape(-1, 2)
-        hv = x[H0:F0].reshape(-1, 4)
+        hv = x[H0:F0].reshape(-1, 4).copy()
+        hv[:, 0] = hv[root, 0] + tie
         fv = x[F0:].reshape(-1, 2)
         out = []
         for p, q in ((ei, ej), (ej, ei)):
@@ -375,7 +425,7 @@ def solve(
     x0 = np.zeros(n_vars)
     if len(hallways):
         x0[H0 + 2 : F0 : 4] = w0
-    jac = pat.matrix(n_vars)
+    jac = pat.matrix(n_vars, remap)
     result = None
     if n_vars and pat.n:
         result = least_squares(
@@ -396,7 +446,8 @@ def solve(
         x = x0
     a = x[A0:T0]
     t = x[T0:H0].reshape(-1, 2)
-    hv = x[H0:F0].reshape(-1, 4)
+    hv = x[H0:F0].reshape(-1, 4).copy()
+    hv[:, 0] = hv[root, 0] + tie
     fv = x[F0:].reshape(-1, 2)
     fits = {
         c.segment: HallwayFit(
