@@ -56,11 +56,10 @@ MIN_COVERAGE = 0.95
 """Below this share of covered hallway-trace points, a warning."""
 
 COVERAGE_DROP = 0.02
-"""worse_than: trace coverage falling by more than this is clearly worse."""
-MOVE_WORSE_FACTOR = 2.0
-MOVE_WORSE_FLOOR = 10.0
-"""worse_than: landmark_move_p90 more than doubled and above 10 spreads (see
-MOVED_SPREADS) is clearly worse."""
+"""worse_than: trace coverage falling by more than this is clearly worse. Landmark
+moves are reported but never make a plan worse: correcting a warp moves landmarks many
+spreads where their clouds are tight (a filter's samples share its biases), so a
+threshold would turn away exactly the corrections that matter."""
 
 
 @dataclass(frozen=True)
@@ -120,14 +119,6 @@ class Checks:
             before, after = getattr(other, name), getattr(self, name)
             if after > before:
                 worse.append(f"{what} rose from {before} to {after}")
-        if (
-            self.landmark_move_p90 > MOVE_WORSE_FACTOR * other.landmark_move_p90
-            and self.landmark_move_p90 > MOVE_WORSE_FLOOR
-        ):
-            worse.append(
-                f"landmark moves p90 grew from {other.landmark_move_p90:.2f} "
-                f"to {self.landmark_move_p90:.2f} sample spreads"
-            )
         if not worse:
             return None
         text = "; ".join(worse)

@@ -272,7 +272,6 @@ def test_worse_than_is_none_for_equal_or_slightly_changed_checks():
         ({"rooms_into_hallways": 1}, "rooms into hallways"),
         ({"hallway_components": 2}, "hallway parts rose from 1 to 2"),
         ({"unreachable_rooms": 3}, "unreachable rooms rose from 0 to 3"),
-        ({"landmark_move_p90": 10.5}, "landmark moves p90"),
     ],
 )
 def test_worse_than_names_the_check_that_got_worse(changes, words):
@@ -280,12 +279,11 @@ def test_worse_than_names_the_check_that_got_worse(changes, words):
     assert sentence is not None and words in sentence and sentence.endswith(".")
 
 
-def test_landmark_moves_must_double_and_pass_ten_to_be_worse():
-    before = base_checks(landmark_move_p90=6.0)
-    assert base_checks(landmark_move_p90=11.9).worse_than(before) is None  # not doubled
-    assert base_checks(landmark_move_p90=9.0).worse_than(base_checks(landmark_move_p90=1.0)) is None
-    assert base_checks(landmark_move_p90=12.1).worse_than(before) is not None
-
+def test_landmark_moves_are_reported_but_never_make_a_plan_worse():
+    before = base_checks(landmark_move_p90=1.0)
+    assert base_checks(landmark_move_p90=50.0).worse_than(before) is None
+    rows = dict(base_checks(landmark_move_p90=50.0).table_rows())
+    assert rows["landmark moves p90 (spreads)"] == "50.00"
 
 def test_table_rows_and_compare_table():
     before, after = base_checks(), base_checks(trace_coverage=0.5, unreachable_rooms=2)

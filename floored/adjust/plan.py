@@ -31,6 +31,11 @@ from floored.structure.lines import angle_diff_pi
 from floored.structure.rooms import place_room
 from floored.structure.shapes import ShapeFit
 
+SPILL_M = 1.0
+"""Walked points at most this far outside the straight hallways are a spill over their
+edge, not a hallway of their own."""
+SPILL_RADIUS_M = 0.3
+"""... and are kept as this much area around the steps (covered, not widened)."""
 DEAD_END_M = 0.3
 """A walk turns back this short of a dead end's wall."""
 
@@ -176,13 +181,23 @@ def _walked_rest(
         # the kept area joins the hallway it leaves.
         idx = np.flatnonzero(out)
         breaks = np.flatnonzero(np.diff(idx) > 1)
+        far = (
+            shapely.distance(covered, shapely.points(p[idx]))
+            if not covered.is_empty
+            else np.full(len(idx), np.inf)
+        )
+        reach = dict(zip(idx.tolist(), far.tolist(), strict=True))
         for run in np.split(idx, breaks + 1):
             lo, hi = max(run[0] - 1, 0), min(run[-1] + 1, len(p) - 1)
             line = p[lo : hi + 1]
+            # A walk that only steps past a straight hallway's edge is that hallway
+            # drawn a little narrow or off: keep its steps, not a hallway's width.
+            spill = max(reach[i] for i in run.tolist()) < SPILL_M
+            radius = SPILL_RADIUS_M if spill else half
             if len(line) >= 2:
-                pieces.append(LineString(line).buffer(half, cap_style="flat"))
+                pieces.append(LineString(line).buffer(radius, cap_style="flat"))
             else:
-                pieces.append(shapely.Point(line[0]).buffer(half))
+                pieces.append(shapely.Point(line[0]).buffer(radius))
     if not pieces:
         return []
     rest = union(pieces)

@@ -40,21 +40,26 @@ from floored.structure.lines import angle_diff_pi
 SIGMA = {
     "arap_m": 0.02,  # plus ARAP_PER_M of the edge length
     "gauge_m": 10.0,
-    "gauge_rad": np.radians(0.033),
+    "gauge_rad": 0.3,  # a node's own turn: weak, the hallway's turn below is the gauge
+    "turn_gauge_rad": np.radians(0.033),
     "centreline_m": 0.2,
     "node_turn_rad": np.radians(1.0),
-    "walk_bias_m": 0.3,
-    "wall_m": 0.15,
+    "walk_bias_m": 0.1,
+    "wall_m": 0.5,
     "wall_rad": np.radians(1.0),
     "angle_rad": np.radians(0.001),
 }
 """Standard deviations of the residuals. The ARAP term allows a bend of about 0.6
-degrees per edge; walls are held to 15 cm (a landmark's own noise after voting). The
-rotation gauge is tight so that, under the soft-L1 loss, it is an L1 cost beyond a
-tenth of a degree: the floor's frame is the (length-weighted) *median* of its
-hallways' turns, so one skewed hallway, even the longest, turns alone instead of
-turning the floor with it. Accepted angles are tighter still, so that they win
-against the gauge (a squared corner is square)."""
+degrees per edge. Where a hallway lies comes mostly from the walks: people walk near
+its middle (``walk_bias_m``, 10 cm), and the median walk at every node is a good
+estimate, while a landmark's own place across its wall is off by up to a metre or more
+in rough inputs (across error p90 1.2 m, biased per wall), so a wall landmark pulls
+with 0.5 m; the vote still sets the orientation (1 degree) and the width. Measured on
+the six simulated buildings: walls at 15 cm and walks at 30 cm put the corridor's
+rectangle 0.6 m off its walks and truth. The rotation gauge is tight so that, under
+the soft-L1 loss, it is an L1 cost beyond a tenth of a degree: the floor's frame is the
+(length-weighted) *median* of its hallways' turns, so one skewed hallway, even the
+longest, turns alone instead of turning the floor with it."""
 ARAP_PER_M = 0.01
 SOLVE_TOL = 1e-8
 """Relative tolerances of the solve: below a millimetre on a floor of a kilometre, and
@@ -389,7 +394,7 @@ def solve(
         off = -np.sin(th) * moved[:, 0] + np.cos(th) * moved[:, 1]
         out.append((off - hv[hn_h_a, 1] - hv[hn_h_a, 3]) / SIGMA["centreline_m"])
         out.append((a[tn_node] - hv[tn_h, 0]) / SIGMA["node_turn_rad"])
-        out.append(hv[hn_h_a, 0] / SIGMA["gauge_rad"])
+        out.append(hv[hn_h_a, 0] / SIGMA["turn_gauge_rad"])
         out.append((hv[:, 2] - w0) / w_sd)
         out.append(hv[:, 3] / SIGMA["walk_bias_m"])
         if len(wl_ids):
