@@ -32,6 +32,24 @@ def rotate_about(
     return warp
 
 
+def skewed_spine(degrees: float, spine_max_y: float) -> Warp:
+    """A spine hallway along y = 0 turned by ``degrees`` about the origin (a bad turn
+    into it), and everything beyond it (points above ``spine_max_y``) carried along
+    without turning, as walks placed by the spine's landmarks would be: a consistent
+    input whose one skewed hallway is the spine."""
+    a = np.radians(degrees)
+    r = np.array([[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]])
+
+    def warp(p: np.ndarray) -> np.ndarray:
+        p = np.asarray(p, dtype=float).reshape(-1, 2)
+        turned = p @ r.T
+        foot = np.column_stack([p[:, 0], np.zeros(len(p))])
+        carried = p + (foot @ r.T - foot)
+        return np.where((p[:, 1] < spine_max_y)[:, None], turned, carried)
+
+    return warp
+
+
 def shear(k: float) -> Warp:
     """x += k y: a rectangle becomes a parallelogram (every corner off by atan k)."""
     return lambda p: np.asarray(p, dtype=float).reshape(-1, 2) @ np.array([[1.0, 0.0], [k, 1.0]])

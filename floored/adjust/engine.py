@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from floored.adjust.anchor import anchored
 from floored.adjust.constraints import Constraint, RoomShape, from_json, to_json
 from floored.adjust.network import HallwayNetwork, build_network
 from floored.adjust.plan import build_plan, landmark_evidence
@@ -99,7 +100,8 @@ def _solution(doc: Document, net: HallwayNetwork, constraints: list[Constraint])
     if key not in cache:
         if len(cache) >= SOLUTIONS_KEPT:
             cache.pop(next(iter(cache)))
-        cache[key] = solve(net, landmark_evidence(doc), constraints)
+        evidence = landmark_evidence(doc)
+        cache[key] = anchored(solve(net, evidence, constraints), net, evidence)
     return cache[key]
 
 

@@ -21,7 +21,7 @@ import shapely
 from shapely.geometry import LineString, Polygon
 
 from floored.adjust.constraints import Angle, Constraint, RoomShape
-from floored.adjust.deformation import bind_nearest, warp_points
+from floored.adjust.deformation import bind_nearest, stack, warp_points
 from floored.adjust.network import HallwayNetwork
 from floored.adjust.solver import HallwayFit, LandmarkEvidence, Solution
 from floored.geometry import exterior_ring, polygon_parts, ring_polygon, union
@@ -73,20 +73,28 @@ def plan_traces(doc: Document, plan: FloorMap) -> list[np.ndarray]:
     return out
 
 
-def _landmarks(doc: Document, net: HallwayNetwork, sol: Solution) -> list[LandmarkEstimate]:
+def solved_landmarks(net: HallwayNetwork, sol: Solution, ids: list[str]) -> list[LandmarkEstimate]:
+    """Landmarks in the solved plan: their evidence warped, those held by a wall on its
+    solved line at its orientation."""
+    if not ids:
+        return []
+    binding = stack([sol.landmark_binding[i] for i in ids])
+    xy_in = np.array([sol.evidence[i].xy for i in ids])
+    moved, turn = warp_points(binding, xy_in, net.nodes, sol.rotation, sol.translation)
     out = []
-    for lm in doc.landmarks:
-        ev = sol.evidence[lm.id]
-        b = sol.landmark_binding[lm.id]
-        p, turn = warp_points(b, ev.xy[None], net.nodes, sol.rotation, sol.translation)
-        xy, phi = p[0], float(np.mod(ev.phi + turn[0], np.pi))
-        wall = sol.walls.get(sol.wall_of.get(lm.id, ""))
+    for k, lid in enumerate(ids):
+        xy, phi = moved[k], float(np.mod(sol.evidence[lid].phi + turn[k], np.pi))
+        wall = sol.walls.get(sol.wall_of.get(lid, ""))
         if wall is not None:
             n = np.array([-np.sin(wall.theta), np.cos(wall.theta)])
             xy = xy - ((xy - wall.origin) @ n) * n
             phi = float(np.mod(wall.theta, np.pi))
-        out.append(LandmarkEstimate(lm.id, float(xy[0]), float(xy[1]), phi))
+        out.append(LandmarkEstimate(lid, float(xy[0]), float(xy[1]), phi))
     return out
+
+
+def _landmarks(doc: Document, net: HallwayNetwork, sol: Solution) -> list[LandmarkEstimate]:
+    return solved_landmarks(net, sol, [lm.id for lm in doc.landmarks])
 
 
 def _extent(net: HallwayNetwork, sol: Solution, h: HallwayFit) -> tuple[float, float]:

@@ -9,7 +9,7 @@ import itertools
 import numpy as np
 import pytest
 import shapely
-from adjust_floors import LOOP, rotate_about, shear, walked_floor
+from adjust_floors import LOOP, rotate_about, shear, skewed_spine, walked_floor
 
 from floored.adjust.engine import ConstraintCommand, accepted_keys_of, network_of
 from floored.builtin_cues.corners import RightAngleCorners
@@ -63,8 +63,9 @@ def test_a_squared_loop_closes_with_no_gap_at_its_junctions():
 def test_a_skewed_longest_hallway_does_not_turn_the_floor():
     spurs = [((x, 0), (x, 30)) for x in (0, 20, 40, 60)]
     long = [((0, 0), (60, 0))]
-    # Only the 60 m hallway is skewed, by 3 degrees about its middle.
-    warp = rotate_about((30, 0), 3.0, where=lambda p: p[:, 1] < 1.3)
+    # Only the 60 m hallway is skewed, by 3 degrees; the spurs are carried with it
+    # (placed by its landmarks) but not turned.
+    warp = skewed_spine(3.0, 1.3)
     doc = parse_document(walked_floor(long + spurs, warp))
     optimize(doc, registry(CollinearWalls, RightAngleCorners))
     net = network_of(doc)
@@ -183,3 +184,15 @@ def test_the_bundled_lab_is_not_made_worse_on_its_own_checks(sample_document):
     assert after.worse_than(before) is None
     assert after.room_overlaps == 0 and after.rooms_into_hallways == 0
     assert doc.map.source == "optimized"
+
+
+def test_the_floor_is_placed_by_the_landmarks_that_moved_least():
+    from floored.adjust.anchor import robust_shift
+
+    rng = np.random.default_rng(0)
+    p = rng.uniform(0, 50, (40, 2))
+    q = p + [0.4, -0.2] + rng.normal(0, 0.05, p.shape)
+    q[:8] += [5.0, 3.0]  # one hallway's landmarks moved far by the cues
+    shift = robust_shift(p, q)
+    assert np.hypot(*(shift - [0.4, -0.2])) < 0.1
+    assert np.hypot(*(np.mean(q - p, axis=0) - [0.4, -0.2])) > 0.9  # a plain mean is dragged
