@@ -194,5 +194,7 @@ def test_the_floor_is_placed_by_the_landmarks_that_moved_least():
     q = p + [0.4, -0.2] + rng.normal(0, 0.05, p.shape)
     q[:8] += [5.0, 3.0]  # one hallway's landmarks moved far by the cues
     shift = robust_shift(p, q)
-    assert np.hypot(*(shift - [0.4, -0.2])) < 0.1
-    assert np.hypot(*(np.mean(q - p, axis=0) - [0.4, -0.2])) > 0.9  # a plain mean is dragged
+    # Huber bounds each far landmark's pull to 1 m of weight: 8 of 40 pull 0.25 m at
+    # most, where the plain mean is dragged 1.2 m.
+    assert np.hypot(*(shift - [0.4, -0.2])) < 0.3
+    assert np.hypot(*(np.mean(q - p, axis=0) - [0.4, -0.2])) > 1.0
