@@ -256,7 +256,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--building",
         required=True,
         metavar="NAME|FILE",
-        help="a built-in floor (office, lab) or a document with a truth section",
+        help="a built-in floor (office, lab, grid, corridor, wing45, lshape) or a document "
+        "with a truth section",
     )
     p.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
     p.add_argument("--particles", type=int, default=500, help="particles (default 500)")

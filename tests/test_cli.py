@@ -165,3 +165,13 @@ def test_a_closed_pipe_is_not_an_internal_error():
         check=False,
     )
     assert proc.stdout.startswith("id") and "internal error" not in proc.stderr
+
+
+def test_simulate_help_names_every_built_in_building(capsys):
+    from floored.sim.buildings import BUILDINGS
+
+    with pytest.raises(SystemExit):
+        main(["simulate", "--help"])
+    out = " ".join(capsys.readouterr().out.split())
+    for name in BUILDINGS:
+        assert name in out
