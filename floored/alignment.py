@@ -7,6 +7,11 @@ largest overlap by FFT cross-correlation (exact on the grid, every shift at once
 refine the best rotation on a finer grid. Rotation is about the map's centroid. The
 search window (``MAX_ROTATION_DEG``, ``MAX_SHIFT_M``) is wide enough for the drift of
 a crowdsourced map but keeps a symmetric building from snapping onto a wrong wing.
+
+The raster has at most ``MAX_PIXELS`` pixels: a floor larger than about 200 x 200 m
+is rasterised coarser (see :func:`raster_resolution`), so that memory and time stay
+bounded by the extent limit (``floored.io.limits``); the exact pattern search after
+the raster keeps the result below the raster's resolution either way.
 """
 
 from __future__ import annotations
@@ -23,15 +28,30 @@ MAX_ROTATION_DEG = 6.0
 COARSE_STEP_DEG = 0.5
 FINE_STEP_DEG = 0.1
 MAX_SHIFT_M = 5.0
+MAX_PIXELS = 4_000_000
+"""Pixels of the alignment raster at most: 32 MB per float64 mask, about 35 FFTs each."""
 
 
-def rasterise(geom: BaseGeometry, x0: float, y0: float, shape: tuple[int, int]) -> np.ndarray:
+def raster_resolution(width_m: float, height_m: float) -> float:
+    """Metres per pixel for a raster of this size: ``RESOLUTION``, or coarser so that
+    it has at most ``MAX_PIXELS`` pixels."""
+    need = float(np.sqrt(max(width_m, 0.0) * max(height_m, 0.0) / MAX_PIXELS))
+    return max(RESOLUTION, need * 1.001)
+
+
+def rasterise(
+    geom: BaseGeometry,
+    x0: float,
+    y0: float,
+    shape: tuple[int, int],
+    resolution: float = RESOLUTION,
+) -> np.ndarray:
     """A 0/1 float mask of ``geom`` on a grid with lower-left corner (x0, y0)."""
     mask = np.zeros(shape, dtype=np.uint8)
     for poly in polygon_parts(geom):
         rings = [poly.exterior, *poly.interiors]
         for k, ring in enumerate(rings):
-            pts = (np.asarray(ring.coords) - (x0, y0)) / RESOLUTION
+            pts = (np.asarray(ring.coords) - (x0, y0)) / resolution
             pts = np.round(pts * 16).astype(np.int32)  # 4 bits of sub-pixel precision
             cv2.fillPoly(mask, [pts], 0 if k else 1, lineType=cv2.LINE_8, shift=4)
     return mask.astype(np.float64)
@@ -58,26 +78,27 @@ def best_rigid_alignment(built: BaseGeometry, truth: BaseGeometry) -> dict[str, 
     pad = MAX_SHIFT_M + 1.0  # zero margin so that no shift in the window wraps around
     minx, miny, maxx, maxy = truth.union(built).bounds
     x0, y0 = minx - pad, miny - pad
+    res = raster_resolution(maxx - x0 + pad, maxy - y0 + pad)
     shape = (
-        int(np.ceil((maxy - y0 + pad) / RESOLUTION)),
-        int(np.ceil((maxx - x0 + pad) / RESOLUTION)),
+        int(np.ceil((maxy - y0 + pad) / res)),
+        int(np.ceil((maxx - x0 + pad) / res)),
     )
-    truth_fft = np.fft.rfft2(rasterise(truth, x0, y0, shape))
-    max_px = int(MAX_SHIFT_M / RESOLUTION)
+    truth_fft = np.fft.rfft2(rasterise(truth, x0, y0, shape, res))
+    max_px = max(1, int(MAX_SHIFT_M / res))
 
     def score(angle: float) -> tuple[float, int, int]:
         rotated = affinity.rotate(built, angle, origin=(cx, cy))
-        return _best_shift(rasterise(rotated, x0, y0, shape), truth_fft, max_px)
+        return _best_shift(rasterise(rotated, x0, y0, shape, res), truth_fft, max_px)
 
     coarse = np.arange(-MAX_ROTATION_DEG, MAX_ROTATION_DEG + 1e-9, COARSE_STEP_DEG)
     best = max(((score(a), a) for a in coarse), key=lambda s: s[0][0])
     fine = best[1] + np.arange(-COARSE_STEP_DEG, COARSE_STEP_DEG + 1e-9, FINE_STEP_DEG)
     (_, dy, dx), angle = max(((score(a), a) for a in fine), key=lambda s: s[0][0])
     start = max(
-        [(0.0, 0.0, 0.0), (float(angle), dx * RESOLUTION, dy * RESOLUTION)],
+        [(0.0, 0.0, 0.0), (float(angle), dx * res, dy * res)],
         key=lambda p: _overlap(built, truth, cx, cy, p),
     )
-    angle, sx, sy = _refine(built, truth, cx, cy, start)
+    angle, sx, sy = _refine(built, truth, cx, cy, start, res / 2)
     return {"rotation_deg": angle, "cx": cx, "cy": cy, "dx": sx, "dy": sy}
 
 
@@ -90,11 +111,16 @@ def _overlap(
 
 
 def _refine(
-    built: BaseGeometry, truth: BaseGeometry, cx: float, cy: float, pose: tuple[float, float, float]
+    built: BaseGeometry,
+    truth: BaseGeometry,
+    cx: float,
+    cy: float,
+    pose: tuple[float, float, float],
+    step_m: float = RESOLUTION / 2,
 ) -> tuple[float, float, float]:
     """Pattern search on the exact overlap, below the raster's resolution."""
     best = _overlap(built, truth, cx, cy, pose)
-    steps = [FINE_STEP_DEG, RESOLUTION / 2, RESOLUTION / 2]
+    steps = [FINE_STEP_DEG, step_m, step_m]
     for _ in range(5):
         improved = True
         while improved:

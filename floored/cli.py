@@ -2,13 +2,15 @@
 
 Exit status: 0 done; 2 bad input or usage, one line on standard error naming the file
 and the place in it; 1 an internal error (a bug: one line, and the traceback only when
-FLOORED_DEBUG is set). Every output file is written atomically, so a failed command
-leaves none behind.
+FLOORED_DEBUG is set); 3 (``optimize``, an addition to FORMAT.md) done with errors: a
+cue failed or had its fixes rolled back, and OUT and the report were still written.
+Every output file is written atomically, so a failed command leaves none behind.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import sys
@@ -17,9 +19,11 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from floored import __version__
-from floored.errors import InputError
+from floored.errors import InputError, OutputError
 
 EXIT_OK, EXIT_INTERNAL, EXIT_INPUT = 0, 1, 2
+EXIT_DONE_WITH_ERRORS = 3
+"""optimize: OUT written, but a cue failed or had its fixes rolled back (see the report)."""
 
 
 class _Parser(argparse.ArgumentParser):
@@ -113,6 +117,7 @@ def cmd_export(args: argparse.Namespace) -> int:
     if args.resolution <= 0:
         raise InputError("--resolution must be > 0 (metres per pixel)")
     doc = load_document(args.doc)
+    _refuse_overwrite(args)
     if args.to == "geojson":
         from floored.io.geojson import export_geojson
 
@@ -133,11 +138,32 @@ def cmd_export(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _refuse_overwrite(args: argparse.Namespace) -> None:
+    """An export never replaces its input or another floored document, unless --force."""
+    from floored.export.guard import check_export_target
+
+    check_export_target(args.doc, args.output, args.to, args.style, force=args.force)
+
+
 def _registry(args: argparse.Namespace):  # noqa: ANN202 - imported lazily
     from floored.registry import Registry
 
     folders = [p for p in os.environ.get("FLOORED_PLUGIN_PATH", "").split(os.pathsep) if p]
-    return Registry.discover(plugin_dirs=[*folders, *(args.plugins or [])])
+    return Registry.discover(
+        plugin_dirs=[*folders, *(args.plugins or [])], import_timeout=_cue_timeout(args)
+    )
+
+
+def _cue_timeout(args: argparse.Namespace) -> float:
+    """--cue-timeout, checked (the default where a command has no such option)."""
+    from floored.pipeline import DEFAULT_CUE_TIMEOUT
+
+    seconds = getattr(args, "cue_timeout", None)
+    if seconds is None:
+        return DEFAULT_CUE_TIMEOUT
+    if not (0 < seconds < float("inf")):
+        raise InputError(f"--cue-timeout: expected a positive number of seconds, got {seconds}")
+    return seconds
 
 
 def _parse_sets(items: list[str]) -> dict[str, dict[str, str]]:
@@ -172,13 +198,13 @@ def cmd_optimize(args: argparse.Namespace) -> int:
             raise InputError(f"--set: unknown cue {cue_id!r} (loaded: {', '.join(loaded)})")
         loaded[cue_id].cue_class.resolve_params(values)  # type: ignore[union-attr]
     doc = load_document(args.doc)
-    report = optimize(doc, registry, cue_ids=cue_ids, params=sets)
+    report = optimize(doc, registry, cue_ids=cue_ids, params=sets, timeout=_cue_timeout(args))
     save_document(doc, args.output)
     print(report.table())
-    for record in registry.records:
-        if not record.loaded and record.status != "disabled":
-            print(f"not run: {record.id} ({record.status}: {record.error})")
     print(f"wrote {args.output}")
+    if not report.ok:
+        print("floored: done with errors (see the report); exit status 3", file=sys.stderr)
+        return EXIT_DONE_WITH_ERRORS
     return EXIT_OK
 
 
@@ -281,11 +307,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--plot", metavar="PNG", help="write CDFs of the landmark errors")
 
     plugin_help = "also load the cues in this plugin folder (repeatable; see FLOORED_PLUGIN_PATH)"
+    timeout_help = (
+        "seconds a plugin's import, a cue's run and the acceptance of its proposals may "
+        "each take before the cue is stopped and reported (default 120)"
+    )
     p = sub.add_parser(
         "optimize",
         help="run the structure cues headless",
         description="Run the structure cues in order (walls, corners, rooms, then plugins), "
-        "accept what each cue's default policy accepts, print a report and write OUT.",
+        "accept what each cue's default policy accepts, print a report and write OUT. "
+        "Exit status 3: OUT written, but a cue failed or had its fixes rolled back.",
         formatter_class=argparse.RawDescriptionHelpFormatter,
         epilog=_examples(
             "floored optimize lab.floored.json -o lab-opt.floored.json",
@@ -300,6 +331,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--set", action="append", metavar="CUE.PARAM=VALUE", help="set a cue parameter (repeatable)"
     )
     p.add_argument("--plugins", action="append", metavar="DIR", help=plugin_help)
+    p.add_argument("--cue-timeout", type=float, metavar="SECONDS", help=timeout_help)
 
     p = sub.add_parser(
         "plugins",
@@ -314,6 +346,7 @@ def build_parser() -> argparse.ArgumentParser:
         ),
     )
     p.add_argument("--plugins", action="append", metavar="DIR", help=plugin_help)
+    p.add_argument("--cue-timeout", type=float, metavar="SECONDS", help=timeout_help)
     p.add_argument(
         "--params",
         action="store_true",
@@ -345,6 +378,11 @@ def build_parser() -> argparse.ArgumentParser:
         "--resolution", type=float, default=0.05, help="png: metres per pixel (default 0.05)"
     )
     p.add_argument("--margin", type=float, default=2.0, help="png/svg: metres (default 2)")
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help="overwrite FILE even when it is the input or another floored document",
+    )
 
     p = sub.add_parser(
         "gui",
@@ -356,7 +394,52 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("doc", metavar="DOC", nargs="?", help="a document (default: the sample)")
     p.add_argument("--plugins", action="append", metavar="DIR", help=plugin_help)
+    for name in ("simulate", "evaluate", "optimize", "export", "gui"):
+        _add_limit_options(sub.choices[name])
     return parser
+
+
+def _add_limit_options(p: argparse.ArgumentParser) -> None:
+    """--max-extent, --max-samples, --max-trace-points (README: Limits and guarantees)."""
+    from floored.io import limits as lim
+
+    g = p.add_argument_group("limits (a document beyond one is refused, exit 2)")
+    g.add_argument(
+        "--max-extent",
+        type=float,
+        default=lim.MAX_EXTENT_M,
+        metavar="M",
+        help=f"largest floor width or height in metres (default {lim.MAX_EXTENT_M:g})",
+    )
+    g.add_argument(
+        "--max-samples",
+        type=int,
+        default=lim.MAX_SAMPLES,
+        metavar="N",
+        help=f"most landmark samples in all (default {lim.MAX_SAMPLES:,})",
+    )
+    g.add_argument(
+        "--max-trace-points",
+        type=int,
+        default=lim.MAX_TRACE_POINTS,
+        metavar="N",
+        help=f"most trace points in all (default {lim.MAX_TRACE_POINTS:,})",
+    )
+
+
+def _limits(args: argparse.Namespace):  # noqa: ANN202 - imported lazily
+    """The limits the command's options ask for."""
+    from floored.io.limits import Limits
+
+    values = {
+        "max_extent": getattr(args, "max_extent", None),
+        "max_samples": getattr(args, "max_samples", None),
+        "max_trace_points": getattr(args, "max_trace_points", None),
+    }
+    for key, value in values.items():
+        if value is not None and not value > 0:
+            raise InputError(f"--{key.replace('_', '-')} must be > 0, not {value}")
+    return Limits(**{k: v for k, v in values.items() if v is not None})
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -366,13 +449,25 @@ def main(argv: Sequence[str] | None = None) -> int:
         args = parser.parse_args(argv)
         if args.command is None:  # plain `floored`: the editor on the bundled sample
             return cmd_gui(argparse.Namespace(doc=None, plugins=None))
-        return COMMANDS[args.command](args)
+        from floored.io.atomic import sigterm_cleanup
+        from floored.io.limits import using_limits
+
+        # A SIGTERM removes the temporary file being written (not in the editor: Qt).
+        cleanup = sigterm_cleanup() if args.command != "gui" else contextlib.nullcontext()
+        with cleanup, using_limits(_limits(args)):
+            return COMMANDS[args.command](args)
     except _UsageError as exc:
         print(exc, file=sys.stderr)
         return EXIT_INPUT
     except InputError as exc:
         print(f"floored: {exc}", file=sys.stderr)
         return EXIT_INPUT
+    except OutputError as exc:  # floored's own output failed its read-back: a bug
+        print(
+            f"floored: internal error: {exc}; nothing was written, an existing file is kept",
+            file=sys.stderr,
+        )
+        return EXIT_INTERNAL
     except KeyboardInterrupt:
         print("floored: interrupted", file=sys.stderr)
         return 130

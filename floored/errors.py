@@ -31,6 +31,22 @@ class InputError(Exception):
         return ": ".join(parts)
 
 
+class OutputError(Exception):
+    """floored was about to write a file that it could not read back (a bug, not bad
+    input): the command line reports it as an internal error (exit 1) and the old file
+    is kept, because the check runs before the atomic rename."""
+
+    def __init__(self, message: str, file: str | None = None):
+        message = " ".join(message.split())  # a reader's message may hold line breaks
+        super().__init__(message)
+        self.message = message
+        self.file = file
+
+    def __str__(self) -> str:
+        where = f"{self.file}: " if self.file else ""
+        return f"{where}{self.message}"
+
+
 def one_line_error(exc: BaseException) -> str:
     """An unexpected exception as one line with where it was raised, for reports."""
     tb = traceback.extract_tb(exc.__traceback__)

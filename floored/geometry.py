@@ -34,8 +34,9 @@ def _polygons(geom: BaseGeometry) -> list[Polygon]:
 
 
 def polygon_parts(geom: BaseGeometry) -> list[Polygon]:
-    """The polygons of a geometry, largest first."""
-    return sorted(_polygons(geom), key=lambda p: -p.area)
+    """The non-empty polygons of a geometry, largest first (an empty part, as a walk
+    that backtracks onto itself makes, would give a ring of no points)."""
+    return sorted((p for p in _polygons(geom) if not p.is_empty), key=lambda p: -p.area)
 
 
 def hallway_polygon(h: Hallway) -> BaseGeometry:

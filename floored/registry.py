@@ -3,6 +3,11 @@
 As npe2's discover() and QGIS's plugin loader do, every broken plugin becomes a record
 with its error (failed to import, declared wrongly, needs another API version) instead
 of an exception; ``floored plugins`` lists them all.
+
+Importing a plugin is contained (:func:`floored.cues.contain.contained`): it runs in a
+worker thread with a time limit, so a module that calls ``sys.exit`` or sleeps forever
+at import becomes a failed record, and what it prints is kept in the record instead of
+mixing into the listing.
 """
 
 from __future__ import annotations
@@ -17,9 +22,12 @@ from pathlib import Path
 from types import ModuleType
 
 from floored.cues.api import API_VERSION, Cue, Param
-from floored.errors import one_line_error
+from floored.cues.contain import contained
 
 ENTRY_POINT_GROUP = "floored.cues"
+
+IMPORT_TIMEOUT = 120.0
+"""Seconds a plugin's import may take before it is recorded as failed."""
 
 
 @dataclass
@@ -33,6 +41,8 @@ class CueRecord:
     status: str  # "loaded", "failed", "incompatible" or "disabled"
     error: str = ""
     cue_class: type[Cue] | None = None
+    output: str = ""
+    """What importing its module wrote to standard output or error (captured)."""
 
     @property
     def loaded(self) -> bool:
@@ -71,8 +81,10 @@ def declaration_problem(cls: object) -> str | None:
 class Registry:
     """The cues of this process, by id, with a record of everything that failed."""
 
-    def __init__(self) -> None:
+    def __init__(self, import_timeout: float | None = IMPORT_TIMEOUT) -> None:
         self.records: list[CueRecord] = []
+        self.import_timeout = import_timeout
+        """Seconds each plugin module's import may take (None: no limit)."""
 
     # -- building
 
@@ -82,9 +94,10 @@ class Registry:
         plugin_dirs: Iterable[str | Path] = (),
         entry_points_too: bool = True,
         disabled: Iterable[str] = (),
+        import_timeout: float | None = IMPORT_TIMEOUT,
     ) -> Registry:
         """Every cue from the entry points and the given folders."""
-        registry = cls()
+        registry = cls(import_timeout)
         if entry_points_too:
             registry.load_entry_points()
         for folder in plugin_dirs:
@@ -113,9 +126,9 @@ class Registry:
         self.records.append(record)
         return record
 
-    def add_failure(self, ident: str, origin: str, error: str) -> CueRecord:
+    def add_failure(self, ident: str, origin: str, error: str, output: str = "") -> CueRecord:
         """Record a plugin that could not even be imported."""
-        record = CueRecord(ident, ident, "?", origin, "failed", error)
+        record = CueRecord(ident, ident, "?", origin, "failed", error, output=output)
         self.records.append(record)
         return record
 
@@ -124,15 +137,18 @@ class Registry:
         for ep in entry_points(group=ENTRY_POINT_GROUP):
             dist = ep.dist.name if ep.dist is not None else "?"
             origin = "built-in" if dist == "floored" else f"package {dist}"
-            try:
-                obj = ep.load()
-            except Exception as exc:  # noqa: BLE001 - never let a plugin take us down
-                self.add_failure(ep.name, origin, one_line_error(exc))
+            # floored's own cues are imported directly: trusted, and their first import
+            # (shapely, scikit-learn) may well take longer than a short time limit
+            timeout = None if dist == "floored" else self.import_timeout
+            loaded = contained(ep.load, timeout, f"import {ep.name}")
+            if not loaded.ok:
+                self.add_failure(ep.name, origin, _at_import(loaded.error), loaded.output)
                 continue
-            self.add(obj, origin)
+            self.add(loaded.value, origin).output = loaded.output
 
     def load_folder(self, folder: str | Path) -> None:
-        """Load the cues defined in every ``*.py`` file and package of a plugin folder."""
+        """Load the cues defined in every ``*.py`` file and package of a plugin folder,
+        each import in a worker with :attr:`import_timeout`."""
         folder = Path(folder)
         if not folder.is_dir():
             self.add_failure(folder.name, f"folder {folder}", "no such folder")
@@ -147,16 +163,25 @@ class Registry:
             else:
                 continue
             origin = f"folder {path}"
-            try:
-                module = _import_file(path.stem if path.suffix == ".py" else path.name, target)
-            except Exception as exc:  # noqa: BLE001 - a broken plugin is a record
-                self.add_failure(path.stem, origin, one_line_error(exc))
+            name = path.stem if path.suffix == ".py" else path.name
+            imported = contained(
+                lambda name=name, target=target: _import_file(name, target),
+                self.import_timeout,
+                f"import {name}",
+            )
+            if not imported.ok:
+                if imported.timed_out:  # still running: let no one else find it half-made
+                    sys.modules.pop(_module_name(name), None)
+                self.add_failure(path.stem, origin, _at_import(imported.error), imported.output)
                 continue
-            found = _cue_classes(module)
+            assert imported.value is not None
+            found = _cue_classes(imported.value)
             if not found:
-                self.add_failure(path.stem, origin, "defines no floored.cues.Cue subclass")
+                self.add_failure(
+                    path.stem, origin, "defines no floored.cues.Cue subclass", imported.output
+                )
             for cue_class in found:
-                self.add(cue_class, origin)
+                self.add(cue_class, origin).output = imported.output
 
     def disable(self, cue_id: str) -> None:
         """Keep a loaded cue listed but out of every run."""
@@ -180,9 +205,23 @@ class Registry:
         raise KeyError(cue_id)
 
 
+def _at_import(error: str) -> str:
+    """An import's failure, saying that it happened at import where the error does not."""
+    if error.startswith("did not finish"):
+        return f"import {error}"
+    if error.startswith(("called sys.exit", "raised KeyboardInterrupt")):
+        return f"{error} at import"
+    return error
+
+
+def _module_name(name: str) -> str:
+    """The private module name a plugin file is imported under."""
+    return f"floored_plugin_{name}"
+
+
 def _import_file(name: str, path: Path) -> ModuleType:
     """Import a plugin file under a private module name."""
-    module_name = f"floored_plugin_{name}"
+    module_name = _module_name(name)
     spec = importlib.util.spec_from_file_location(
         module_name, path, submodule_search_locations=None
     )

@@ -175,3 +175,42 @@ def test_simulate_help_names_every_built_in_building(capsys):
     out = " ".join(capsys.readouterr().out.split())
     for name in BUILDINGS:
         assert name in out
+
+
+def test_optimize_output_that_would_not_read_back_is_exit_1_and_keeps_the_old_file(
+    doc_file, tmp_path, monkeypatch, capsys
+):
+    """The write-time check: a plan with an empty room polygon (as the adjustment once
+    produced from a backtracking room trace) is never saved."""
+    import numpy as np
+
+    import floored.pipeline
+    from floored.mapping import build_uncorrected_map
+    from floored.model import Room
+
+    real = floored.pipeline.optimize
+
+    def broken(doc, *args, **kwargs):
+        report = real(doc, *args, **kwargs)
+        if doc.map is None:
+            doc.map = build_uncorrected_map(doc)
+        doc.map.rooms.append(Room(id="R9", polygon=np.zeros((0, 2)), shape="polygon"))
+        return report
+
+    monkeypatch.setattr(floored.pipeline, "optimize", broken)
+    out = tmp_path / "out.floored.json"
+    out.write_text("previous")
+    assert main(["optimize", str(doc_file), "-o", str(out), "--cues", "walls"]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("floored: internal error: ")
+    assert "would not read back: map.rooms[" in err and "needs at least 3 points, got 0" in err
+    assert out.read_text() == "previous"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out.floored.json", "tiny.floored.json"]
+
+
+def test_limit_options_are_in_every_command_that_reads_a_document(capsys):
+    for command in ("optimize", "export", "evaluate", "simulate", "gui"):
+        with pytest.raises(SystemExit):
+            main([command, "--help"])
+        out = capsys.readouterr().out
+        assert "--max-extent" in out and "--max-samples" in out and "--max-trace-points" in out

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from floored.commands import History, MacroCommand, MapCommand, RejectCommand, rejected_keys
-from floored.io.native import dumps_document, parse_document
+from floored.io.native import dumps_document, load_document, parse_document, save_document
 
 
 def test_undo_returns_to_the_exact_bytes_and_redo_repeats(doc_dict):
@@ -75,3 +75,22 @@ def test_plan_clone_is_deep_and_equal(doc_dict):
     twin.extra["notes"]["k"].append(2)
     assert map_to_dict(twin) != map_to_dict(plan)
     assert plan.extra["notes"] == {"k": [1]} and "X" not in plan.walls[0].landmarks
+
+
+def test_a_first_edit_of_a_raw_input_with_a_degenerate_room_trace_saves_and_reloads(
+    doc_dict, tmp_path
+):
+    """A room trace that backtracks onto itself has no outline: the uncorrected map (the
+    start of the first edit) used to give its room an empty polygon, and the save a file
+    that floored then refused. The room is now left out of the plan (its trace stays)."""
+    pts = doc_dict["traces"][1]["points"]
+    doc_dict["traces"][1]["points"] = pts[:3] + pts[:3][::-1]
+    room = doc_dict["traces"][1].get("room")
+    doc = parse_document(doc_dict)
+    MapCommand("no change", lambda plan: None).do(doc)
+    assert all(len(r.polygon) >= 3 for r in doc.map.rooms)
+    assert room not in {r.id for r in doc.map.rooms}
+    out = tmp_path / "edited.floored.json"
+    save_document(doc, out)
+    again = load_document(out)
+    assert len(again.traces) == len(doc.traces)

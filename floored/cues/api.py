@@ -178,7 +178,9 @@ class Cue(ABC):
 
     @abstractmethod
     def run(self, doc: Document, params: dict[str, Any], feedback: Feedback) -> list[Proposal]:
-        """Find this cue's structure in ``doc`` and propose fixes. Must not change ``doc``."""
+        """Find this cue's structure in ``doc`` and propose fixes. Must not change ``doc``:
+        it is a snapshot, and a cue that changes it has its proposals refused
+        (:mod:`floored.cues.contain`)."""
 
     def accepts(self, proposal: Proposal, params: dict[str, Any]) -> bool:
         """The default policy of a headless run: sure enough."""

@@ -11,9 +11,11 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Callable
 from pathlib import Path
 
-from floored.errors import InputError
+from floored.errors import InputError, OutputError
+from floored.export import verify
 from floored.export.drawing import Scene, build_scene, render
 from floored.export.files import write_all
 from floored.model import Document
@@ -54,13 +56,30 @@ def export_document(
     target = Path(path)
     scene = build_scene(doc)
     if fmt == "dxf":
-        return write_all({target: _dxf_bytes(scene)})
+        return _write_checked({target: _dxf_bytes(scene)}, {target: verify.check_dxf})
     if fmt == "png" and style == "occupancy":
         return _write_occupancy(scene, target, resolution, margin)
     from floored.export import qt_backend  # Qt only now, when a plan is drawn
 
-    draw = qt_backend.render_plan_png if fmt == "png" else qt_backend.render_plan_svg
-    return write_all({target: draw(scene, resolution, margin)})
+    if fmt == "png":
+        data = qt_backend.render_plan_png(scene, resolution, margin)
+        return _write_checked({target: data}, {target: verify.check_png})
+    data = qt_backend.render_plan_svg(scene, resolution, margin)
+    return _write_checked({target: data}, {target: verify.check_svg})
+
+
+def _write_checked(
+    files: dict[Path, bytes], checks: dict[Path, Callable[[bytes], None]]
+) -> list[Path]:
+    """Read every file back with its check, then write them all (or none); a check that
+    fails raises OutputError naming the file, before anything is written."""
+    for path, data in files.items():
+        try:
+            checks[path](data)
+        except OutputError as exc:
+            exc.file = str(path)
+            raise
+    return write_all(files)
 
 
 def _check_number(name: str, value: object, *, positive: bool) -> None:
@@ -88,10 +107,12 @@ def _write_occupancy(scene: Scene, target: Path, resolution: float, margin: floa
             file=str(target),
         )
     files = render_occupancy(scene, target.name, resolution, margin)
-    return write_all(
+    pgw, yaml = target.with_suffix(".pgw"), target.with_suffix(".yaml")
+    return _write_checked(
+        {target: files.png, pgw: files.pgw, yaml: files.yaml},
         {
-            target: files.png,
-            target.with_suffix(".pgw"): files.pgw,
-            target.with_suffix(".yaml"): files.yaml,
-        }
+            target: verify.check_png,
+            pgw: lambda data: verify.check_ascii_lines(data, "world file"),
+            yaml: lambda data: verify.check_ascii_lines(data, "map YAML"),
+        },
     )

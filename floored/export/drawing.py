@@ -19,6 +19,7 @@ from shapely.ops import polylabel
 from floored.export import layers as L
 from floored.export.backend import Backend, send
 from floored.export.primitives import Circle, Door, Line, Point, Polygon, Polyline, Primitive, Text
+from floored.export.text import display_text
 from floored.geometry import polygon_parts, ring_polygon
 from floored.mapping.uncorrected import current_map
 from floored.model import Document, FloorMap, LandmarkEstimate, Room
@@ -78,7 +79,8 @@ def build_scene(doc: Document, fmap: FloorMap | None = None) -> Scene:
         *_traces(doc),
     ]
     visible = [p for p in prims if L.LAYERS[p.layer].on]
-    return Scene(prims, primitive_bounds(visible), north_direction(doc), doc.name)
+    name = display_text(doc.name) if doc.name is not None else None
+    return Scene(prims, primitive_bounds(visible), north_direction(doc), name)
 
 
 def _areas(m: FloorMap) -> Iterator[Primitive]:
@@ -91,7 +93,7 @@ def _areas(m: FloorMap) -> Iterator[Primitive]:
             c = r.circle
             center = (float(c.cx), float(c.cy))
             yield Circle(L.ROOM, r.id, center, float(c.r), style=L.STYLES[L.ROOM])
-        else:
+        elif len(r.polygon) >= 3:  # a room without an outline has nothing to draw
             yield Polygon(L.ROOM, r.id, _ring(r.polygon), style=L.STYLES[L.ROOM])
 
 
@@ -112,9 +114,9 @@ def _landmarks(
 
 
 def _labels(m: FloorMap, label_at: dict[str, tuple[float, float]]) -> Iterator[Primitive]:
-    """Each room's id and area in m²."""
+    """Each room's id (as :func:`display_text` shows it) and area in m²."""
     for r in m.rooms:
-        lines = (r.id, f"{room_area(r):.1f} m²")
+        lines = (display_text(r.id), f"{room_area(r):.1f} m²")
         yield Text(L.TEXT, r.id, label_at[r.id], lines, LABEL_HEIGHT, style=L.STYLES[L.TEXT])
 
 
@@ -165,8 +167,8 @@ def label_point(r: Room) -> tuple[float, float]:
     the edges), so that a label never sits outside an L- or U-shaped room."""
     if r.circle is not None:
         return (float(r.circle.cx), float(r.circle.cy))
-    parts = polygon_parts(ring_polygon(r.polygon))
-    if not parts:
+    parts = [p for p in polygon_parts(ring_polygon(r.polygon)) if not p.is_empty]
+    if not parts:  # no area (a trace that backtracks onto itself): the vertices' mean
         ring = _ring(r.polygon)
         return (float(ring[:, 0].mean()), float(ring[:, 1].mean())) if len(ring) else (0.0, 0.0)
     poly: ShapelyPolygon = parts[0]

@@ -4,7 +4,8 @@ One layer per element kind (see :mod:`floored.export.layers`); hallways and room
 closed LWPOLYLINEs (a hallway's holes as their own closed polylines), circular rooms
 as CIRCLEs, walls as LINEs, doors as INSERTs of the block ``DOOR`` rotated to their
 wall, posters and other landmarks as POINTs, room labels as MTEXT. Every entity carries
-the id of the map element it draws as XDATA of the application ``FLOORED``. The sheet
+the id of the map element it draws as XDATA of the application ``FLOORED`` (escaped
+by :func:`floored.export.text.dxf_string`). The sheet
 layout and print variables are set by :mod:`floored.export.dxf_plot`.
 """
 
@@ -23,6 +24,7 @@ from floored.export.drawing import DOOR_WIDTH, Scene
 from floored.export.dxf_plot import setup_plot
 from floored.export.layers import LAYERS, LINETYPES
 from floored.export.primitives import Circle, Door, Line, Point, Polygon, Polyline, Text
+from floored.export.text import dxf_string
 
 APPID = "FLOORED"
 """XDATA application name under which each entity records its map element's id."""
@@ -42,7 +44,7 @@ class DxfBackend(Backend):
         self.scene = scene
 
     def _tag(self, entity: DXFGraphic, source: str) -> None:
-        entity.set_xdata(APPID, [(1000, source)])
+        entity.set_xdata(APPID, [(1000, dxf_string(source))])
 
     def draw_polygon(self, item: Polygon) -> None:
         for ring in (item.exterior, *item.holes):

@@ -3,7 +3,11 @@
 from __future__ import annotations
 
 import contextlib
+import errno
+import glob
 import os
+import re
+import signal
 import tempfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
@@ -11,23 +15,24 @@ from typing import BinaryIO
 
 from floored.errors import InputError
 
+_LIVE: set[str] = set()
+"""Temporary files being written now, removed by the SIGTERM handler."""
+
 
 @contextlib.contextmanager
 def atomic_output(path: str | os.PathLike[str]) -> Iterator[BinaryIO]:
     """Yield a binary file that replaces ``path`` only when the block ends without error.
 
-    The data goes to a temporary file in the same folder, is fsynced, then renamed over
-    ``path`` (atomic on POSIX); the folder is fsynced so the rename survives a crash. On
-    any error the temporary file is removed and ``path`` is left as it was.
+    The data goes to a temporary file ``.NAME.PID.XXXXXXXX.tmp`` in the same folder, is
+    fsynced, then renamed over ``path`` (atomic on POSIX); the folder is fsynced so the
+    rename survives a crash. On any error (and on SIGTERM, see
+    :func:`sigterm_cleanup`) the temporary file is removed and ``path`` is left
+    as it was; temporaries that a killed process left for the same target are removed
+    first. A ``path`` that is a folder is refused before anything is written.
     """
     target = Path(path)
-    folder = target.parent if str(target.parent) else Path(".")
+    fd, tmp_name = new_temporary(target)
     try:
-        fd, tmp_name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=folder)
-    except OSError as exc:
-        raise InputError(f"cannot write: {exc.strerror or exc}", file=str(path)) from None
-    try:
-        os.chmod(tmp_name, _mode_for(target))
         with os.fdopen(fd, "wb") as handle:
             yield handle
             handle.flush()
@@ -37,12 +42,132 @@ def atomic_output(path: str | os.PathLike[str]) -> Iterator[BinaryIO]:
         with contextlib.suppress(OSError):
             os.unlink(tmp_name)
         raise
+    finally:
+        _LIVE.discard(tmp_name)
+    fsync_folder(_folder(target))
+
+
+def new_temporary(target: Path) -> tuple[int, str]:
+    """Create the temporary file for ``target`` (open descriptor, name), with the
+    target's permissions, after refusing a folder and removing stale temporaries."""
+    if target.is_dir():
+        raise IsADirectoryError(errno.EISDIR, "is a folder", str(target))
+    remove_stale_temporaries(target)
+    try:
+        fd, tmp_name = tempfile.mkstemp(prefix=_prefix(target), suffix=".tmp", dir=_folder(target))
+    except OSError as exc:
+        raise InputError(f"cannot write: {exc.strerror or exc}", file=str(target)) from None
+    _LIVE.add(tmp_name)
+    try:
+        os.chmod(tmp_name, _mode_for(target))
+    except BaseException:
+        os.close(fd)
+        discard_temporary(tmp_name)
+        raise
+    return fd, tmp_name
+
+
+def stage_file(target: Path, data: bytes) -> str:
+    """Write ``data`` to a synced temporary beside ``target`` and return its name; the
+    caller renames it into place (or calls :func:`discard_temporary`)."""
+    fd, tmp_name = new_temporary(target)
+    try:
+        with os.fdopen(fd, "wb") as handle:
+            handle.write(data)
+            handle.flush()
+            os.fsync(handle.fileno())
+    except BaseException:
+        discard_temporary(tmp_name)
+        raise
+    return tmp_name
+
+
+def discard_temporary(tmp_name: str) -> None:
+    """Remove a temporary that will not be renamed into place."""
+    with contextlib.suppress(OSError):
+        os.unlink(tmp_name)
+    _LIVE.discard(tmp_name)
+
+
+def _folder(target: Path) -> Path:
+    return target.parent if str(target.parent) else Path(".")
+
+
+def fsync_folder(folder: Path) -> None:
+    """Make renames in ``folder`` durable (best effort: not every file system can)."""
     with contextlib.suppress(OSError):
         dir_fd = os.open(folder, os.O_RDONLY)
         try:
             os.fsync(dir_fd)
         finally:
             os.close(dir_fd)
+
+
+def _prefix(target: Path) -> str:
+    return f".{target.name}.{os.getpid()}."
+
+
+_TEMP_RE = re.compile(r"\.(?P<name>.+)\.(?P<pid>\d+)\.[A-Za-z0-9_]+\.tmp\Z")
+
+
+def remove_stale_temporaries(target: Path) -> list[Path]:
+    """Remove the temporaries of ``target`` left by a process that no longer runs (one
+    killed with kill -9 mid-write); return them. A live writer's are never touched."""
+    folder = _folder(target)
+    removed: list[Path] = []
+    try:
+        candidates = list(folder.glob(f".{glob.escape(target.name)}.*.tmp"))
+    except OSError:
+        return removed
+    for tmp in candidates:
+        match = _TEMP_RE.match(tmp.name)
+        if not match or match["name"] != target.name:
+            continue
+        pid = int(match["pid"])
+        if pid == os.getpid() or _alive(pid):
+            continue
+        with contextlib.suppress(OSError):
+            tmp.unlink()
+            removed.append(tmp)
+    return removed
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:  # e.g. another user's process: alive
+        return True
+    return True
+
+
+@contextlib.contextmanager
+def sigterm_cleanup() -> Iterator[None]:
+    """Inside the block, SIGTERM removes the temporary files being written and exits
+    with status 143 (128 + 15); the previous handler is restored after it.
+
+    The handler raises SystemExit, so every ``atomic_output`` block unwinds as on any
+    error; the live temporaries are also removed first, should the signal arrive between
+    creating one and entering its block. Only the main thread can install it; elsewhere
+    the block runs without it.
+    """
+
+    def handler(signum: int, frame: object) -> None:
+        for name in list(_LIVE):
+            with contextlib.suppress(OSError):
+                os.unlink(name)
+        raise SystemExit(128 + signum)
+
+    try:
+        previous = signal.signal(signal.SIGTERM, handler)
+    except ValueError:  # not the main thread
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 def _mode_for(target: Path) -> int:

@@ -18,6 +18,7 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
+from floored.errors import OutputError
 from floored.geometry import circle_ring
 from floored.io.atomic import write_bytes_atomic
 from floored.mapping import current_map
@@ -51,10 +52,22 @@ class _Frame:
         lat = self.georef["origin_lat"] + north / self.m_per_deg_lat
         return np.round(np.column_stack([lon, lat]), 9).tolist()
 
-    def polygon(self, ring: np.ndarray, holes: list[np.ndarray] | None = None) -> dict[str, Any]:
+    def polygon(
+        self, ring: np.ndarray, holes: list[np.ndarray] | None = None
+    ) -> dict[str, Any] | None:
+        """A GeoJSON Polygon, or None (a feature without geometry, as RFC 7946 allows)
+        for a ring of fewer than 3 vertices, which no Polygon can hold, or one that
+        encloses no area (a walk out and back), which would be an invalid Polygon."""
+        if len(np.unique(np.asarray(ring).reshape(-1, 2), axis=0)) < 3:
+            return None
+        if Polygon(ring).area <= 1e-12:
+            return None
+        holes = [
+            h for h in holes or [] if len(np.unique(np.asarray(h).reshape(-1, 2), axis=0)) >= 3
+        ]
         # RFC 7946: exterior rings counter-clockwise, holes clockwise, rings closed.
         # Rotation and the lon/lat scaling preserve orientation, so orient in metres.
-        poly = shapely.geometry.polygon.orient(Polygon(ring, holes or []), sign=1.0)
+        poly = shapely.geometry.polygon.orient(Polygon(ring, holes), sign=1.0)
         rings = [poly.exterior, *poly.interiors]
         return {
             "type": "Polygon",
@@ -62,7 +75,7 @@ class _Frame:
         }
 
 
-def _feature(geometry: dict[str, Any], layer: str, fid: str, **props: Any) -> dict[str, Any]:
+def _feature(geometry: dict[str, Any] | None, layer: str, fid: str, **props: Any) -> dict[str, Any]:
     return {
         "type": "Feature",
         "geometry": geometry,
@@ -115,6 +128,43 @@ def map_feature_collection(doc: Document) -> dict[str, Any]:
 
 
 def export_geojson(doc: Document, path: str | os.PathLike[str]) -> None:
-    """Write the current map as GeoJSON, atomically."""
-    text = json.dumps(map_feature_collection(doc), ensure_ascii=False, allow_nan=False)
-    write_bytes_atomic(path, text.encode("utf-8") + b"\n")
+    """Write the current map as GeoJSON, atomically, after reading the bytes back
+    (:func:`check_geojson`); on OutputError nothing is written."""
+    try:
+        text = json.dumps(map_feature_collection(doc), ensure_ascii=False, allow_nan=False)
+        data = text.encode("utf-8") + b"\n"
+        check_geojson(data)
+    except (ValueError, UnicodeEncodeError) as exc:
+        raise OutputError(f"the GeoJSON would not read back: {exc}", file=str(path)) from None
+    except OutputError as exc:
+        exc.file = str(path)
+        raise
+    write_bytes_atomic(path, data)
+
+
+_MIN_POSITIONS = {"Point": 1, "LineString": 2}
+
+
+def check_geojson(data: bytes) -> None:
+    """Raise OutputError unless ``data`` is a FeatureCollection that ``json`` reads and
+    whose every geometry shapely builds, as RFC 7946 shapes it (closed rings of at least
+    four positions, lines of two)."""
+    collection = json.loads(data.decode("utf-8"))
+    if collection.get("type") != "FeatureCollection":
+        raise OutputError("the GeoJSON is not a FeatureCollection")
+    for i, feature in enumerate(collection["features"]):
+        geometry = feature.get("geometry")
+        if geometry is None:
+            continue
+        where = f"features[{i}].geometry"
+        kind, coords = geometry.get("type"), geometry.get("coordinates")
+        if kind == "Polygon":
+            for k, ring in enumerate(coords):
+                if len(ring) < 4 or ring[0] != ring[-1]:
+                    raise OutputError(f"{where}.coordinates[{k}]: not a closed ring of >= 4")
+        elif kind == "LineString" and len(coords) < _MIN_POSITIONS[kind]:
+            raise OutputError(f"{where}: a LineString needs two positions")
+        try:
+            shapely.geometry.shape(geometry)
+        except (ValueError, TypeError, shapely.errors.GEOSException) as exc:
+            raise OutputError(f"{where}: shapely cannot read it: {exc}") from None

@@ -15,10 +15,32 @@ from floored.errors import InputError
 
 
 def child(path: str, key: str | int) -> str:
-    """The JSON path of ``key`` below ``path``."""
+    """The JSON path of ``key`` below ``path``; a key that is not printable text (a
+    newline, a lone surrogate) is shown escaped, so that an error stays one line."""
     if isinstance(key, int):
         return f"{path}[{key}]"
+    if not key.isprintable() or not key:
+        key = printable(key)
     return f"{path}.{key}" if path else key
+
+
+def printable(text: str) -> str:
+    """``text`` quoted, with every control character and lone surrogate escaped."""
+    return repr(text)
+
+
+def unicode_text(value: str, path: str) -> str:
+    """Require text that is valid Unicode: JSON's ``\\ud800`` escape gives a lone
+    surrogate, which no UTF-8 file (ours included) can hold."""
+    try:
+        value.encode("utf-8")
+    except UnicodeEncodeError as exc:
+        code = ord(value[exc.start])
+        raise InputError(
+            f"not valid Unicode: a lone surrogate U+{code:04X} at character {exc.start}",
+            where=path,
+        ) from None
+    return value
 
 
 def obj(value: Any, path: str) -> dict[str, Any]:
@@ -46,7 +68,7 @@ def string(value: Any, path: str) -> str:
     """Require a non-empty string."""
     if not isinstance(value, str) or not value:
         raise InputError(f"expected a non-empty string, got {type_name(value)}", where=path)
-    return value
+    return unicode_text(value, path)
 
 
 def optional_string(mapping: dict[str, Any], key: str, path: str) -> str | None:

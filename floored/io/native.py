@@ -14,9 +14,10 @@ from typing import Any
 
 import numpy as np
 
-from floored.errors import InputError
+from floored.errors import InputError, OutputError
 from floored.io import jsonread as jr
 from floored.io.atomic import write_atomic
+from floored.io.limits import Limits, check_limits
 from floored.model import (
     CORNER_STATUSES,
     FORMAT_NAME,
@@ -47,16 +48,22 @@ TOP_KEYS = ("format", "version", "units", "name", "georef", "landmarks", "traces
 # ---------------------------------------------------------------- reading
 
 
-def load_document(path: str | os.PathLike[str]) -> Document:
-    """Read and validate a document file; every problem is an InputError naming the file."""
+def load_document(path: str | os.PathLike[str], limits: Limits | None = None) -> Document:
+    """Read and validate a document file; every problem is an InputError naming the file.
+
+    The document must also keep ``limits`` (default: the active ones, see
+    :mod:`floored.io.limits`), checked before any command works on it.
+    """
     try:
         raw = Path(path).read_bytes()
     except OSError as exc:
         raise InputError(f"cannot read: {exc.strerror or exc}", file=str(path)) from None
     try:
-        return loads_document(raw)
+        doc = loads_document(raw)
+        check_limits(doc, limits)
     except InputError as exc:
         raise exc.in_file(str(path)) from None
+    return doc
 
 
 def loads_document(raw: bytes | str) -> Document:
@@ -96,8 +103,10 @@ def parse_document(data: Any) -> Document:
         raise InputError("expected the string 'm' (metres)", where="units")
 
     name = top.get("name")
-    if name is not None and not isinstance(name, str):
-        raise InputError("expected a string", where="name")
+    if name is not None:
+        if not isinstance(name, str):
+            raise InputError("expected a string", where="name")
+        jr.unicode_text(name, "name")
     georef = _georef(top["georef"]) if top.get("georef") is not None else None
 
     landmark_items = jr.array(jr.required(top, "landmarks", ""), "landmarks")
@@ -123,21 +132,22 @@ def parse_document(data: Any) -> Document:
     return doc
 
 
-def _non_finite(value: Any, path: str) -> str | None:
-    """The path of the first NaN or infinity inside ``value``, if any."""
+def _check_kept(value: Any, path: str) -> None:
+    """Raise InputError at the first value inside ``value`` that cannot be written back
+    as JSON in UTF-8: a NaN or infinity, or a key or string that is not valid Unicode."""
     if isinstance(value, float):
-        return None if math.isfinite(value) else path
-    if isinstance(value, dict):
+        if not math.isfinite(value):
+            raise InputError("not a finite number (JSON has no NaN or Infinity)", where=path)
+    elif isinstance(value, str):
+        jr.unicode_text(value, path)
+    elif isinstance(value, dict):
         for k, v in value.items():
-            found = _non_finite(v, jr.child(path, str(k)))
-            if found:
-                return found
+            key_path = jr.child(path, str(k))
+            jr.unicode_text(str(k), key_path)
+            _check_kept(v, key_path)
     elif isinstance(value, list):
         for i, v in enumerate(value):
-            found = _non_finite(v, jr.child(path, i))
-            if found:
-                return found
-    return None
+            _check_kept(v, jr.child(path, i))
 
 
 def _check_kept_values(doc: Document) -> None:
@@ -169,9 +179,7 @@ def _check_kept_values(doc: Document) -> None:
         ):
             places += [(jr.child(jr.child("truth", key), i), x.extra) for i, x in enumerate(items)]
     for path, extra in places:
-        found = _non_finite(extra, path)
-        if found:
-            raise InputError("not a finite number (JSON has no NaN or Infinity)", where=found)
+        _check_kept(extra, path)
 
 
 def _georef(value: Any) -> dict[str, float]:
@@ -211,7 +219,7 @@ def _landmark(value: Any, path: str) -> Landmark:
             raise InputError(
                 f"has {len(arrays[key])} samples but x has {n}", where=jr.child(spath, key)
             )
-    if not arrays["weight"].sum() > 0:
+    if not arrays["weight"].max() > 0:  # the sum of huge weights would overflow
         raise InputError("weights must have a positive sum", where=jr.child(spath, "weight"))
     samples = Samples.create(**arrays)
     extra = jr.extra(d, ("id", "kind", "room", "samples"))
@@ -317,6 +325,7 @@ def _map(value: Any, path: str) -> FloorMap:
     source = d.get("source", "uncorrected")
     if not isinstance(source, str):
         raise InputError("expected a string", where=jr.child(path, "source"))
+    jr.unicode_text(source, jr.child(path, "source"))
     return FloorMap(
         walls=walls,
         hallways=hallways,
@@ -571,14 +580,42 @@ def truth_to_dict(t: Truth) -> dict[str, Any]:
 
 
 def dumps_document(doc: Document) -> bytes:
-    """The document as compact UTF-8 JSON text."""
-    text = json.dumps(
-        document_to_dict(doc), ensure_ascii=False, separators=(",", ":"), allow_nan=False
-    )
-    return text.encode("utf-8") + b"\n"
+    """The document as compact UTF-8 JSON text.
+
+    Raises OutputError when the document cannot be written as JSON (a NaN in the plan, a
+    string that is not valid Unicode): a bug upstream, since loading refuses both.
+    """
+    try:
+        text = json.dumps(
+            document_to_dict(doc), ensure_ascii=False, separators=(",", ":"), allow_nan=False
+        )
+        return text.encode("utf-8") + b"\n"
+    except (ValueError, TypeError, UnicodeEncodeError) as exc:
+        raise OutputError(f"the document cannot be written as JSON: {exc}") from None
+
+
+def checked_document_bytes(doc: Document) -> bytes:
+    """The document's bytes, after reading them back with floored's own reader.
+
+    Whatever floored writes, floored reads back: a plan that does not validate (an
+    empty room polygon, a duplicate id) raises OutputError naming the JSON path, so that
+    the caller writes nothing and the old file stays.
+    """
+    data = dumps_document(doc)
+    try:
+        loads_document(data)
+    except InputError as exc:
+        raise OutputError(f"the document would not read back: {exc}") from None
+    return data
 
 
 def save_document(doc: Document, path: str | os.PathLike[str]) -> None:
-    """Write ``doc`` to ``path`` atomically (temporary file, fsync, rename)."""
-    data = dumps_document(doc)
+    """Write ``doc`` to ``path`` atomically (temporary file, fsync, rename), after
+    checking that the bytes read back (:func:`checked_document_bytes`); on OutputError
+    nothing is written."""
+    try:
+        data = checked_document_bytes(doc)
+    except OutputError as exc:
+        exc.file = str(path)
+        raise
     write_atomic(path, lambda handle: handle.write(data))

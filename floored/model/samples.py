@@ -46,9 +46,12 @@ class Samples:
         n = len(arrays[0])
         if n == 0 or any(a.shape != (n,) for a in arrays):
             raise ValueError("sample arrays must be 1-D, non-empty and of equal length")
-        total = float(arrays[5].sum())
-        if not total > 0:
+        weight = arrays[5]
+        top = float(weight.max())
+        if not (np.isfinite(top) and top > 0):
             raise ValueError("weights must have a positive sum")
+        with np.errstate(over="ignore"):
+            total = float(weight.sum())
         # Wrapping phi by an odd multiple of pi turns u = (cos phi, sin phi) around, so
         # the left and right wall lengths swap to keep the segment p - wl u .. p + wr u.
         turned = np.mod(np.floor(arrays[2] / np.pi), 2) == 1
@@ -58,8 +61,12 @@ class Samples:
                 np.where(turned, arrays[3], arrays[4]),
             )
         arrays[2] = normalise_phi(arrays[2])
-        if abs(total - 1.0) > 1e-12:  # already normalised weights stay bit-identical
-            arrays[5] = arrays[5] / total
+        if not (np.isfinite(total) and abs(total - 1.0) <= 1e-12):
+            # Already normalised weights stay bit-identical; others are scaled by the
+            # largest first: the sum of weights near 1e308 overflows, and of weights
+            # near 5e-324 loses them; after scaling the sum lies in [1, M].
+            scaled = weight / top
+            arrays[5] = scaled / scaled.sum()
         return cls(*arrays)
 
     def __len__(self) -> int:
