@@ -1,4 +1,5 @@
-"""The map view: zoom about the cursor, pan, fit, a metre grid and a scale bar.
+"""The map view: zoom about the cursor, pan, fit, a metre grid and a scale bar pinned to
+the viewport.
 
 Model coordinates are metres with y up; the view's transform is scale(s, -s), so scene
 coordinates are model coordinates and only constant-size items (labels, markers) need
@@ -9,18 +10,21 @@ from __future__ import annotations
 
 import math
 
-from PySide6.QtCore import QPoint, QPointF, QRectF, Qt, Signal
+from PySide6.QtCore import QPoint, QPointF, QRect, QRectF, Qt, Signal
 from PySide6.QtGui import (
     QColor,
     QFont,
+    QFontMetrics,
     QKeyEvent,
     QMouseEvent,
     QPainter,
+    QPaintEvent,
     QPen,
+    QResizeEvent,
     QTransform,
     QWheelEvent,
 )
-from PySide6.QtWidgets import QFrame, QGraphicsView, QWidget
+from PySide6.QtWidgets import QFrame, QGraphicsView, QRubberBand, QWidget
 
 from floored.app import style
 from floored.app.layers import MapScene
@@ -42,6 +46,9 @@ class MapCanvas(QGraphicsView):
     """Model coordinates (metres, y up) under the mouse."""
     scaleChanged = Signal(float)
     """Pixels per metre."""
+    areaSelected = Signal(QRectF, bool)
+    """A rubber band was dragged over empty canvas: the model rectangle, and whether
+    Shift or Ctrl was held (add to the selection)."""
 
     def __init__(self, scene: MapScene, parent: QWidget | None = None):
         super().__init__(scene, parent)
@@ -59,7 +66,10 @@ class MapCanvas(QGraphicsView):
         self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
         self.setTransform(QTransform.fromScale(10.0, -10.0))
         self._pan_from: QPoint | None = None
+        self._band_from: QPoint | None = None
+        self._band = QRubberBand(QRubberBand.Shape.Rectangle, self.viewport())
         self._space = False
+        self.scale_bar = ScaleBar(self)
         self.update_scene_rect()
 
     # -- geometry
@@ -135,6 +145,7 @@ class MapCanvas(QGraphicsView):
     def _scale_changed(self) -> None:
         self.map_scene.set_scale(self.pixels_per_metre)
         self.scaleChanged.emit(self.pixels_per_metre)
+        self.scale_bar.place()
         self.viewport().update()
 
     # -- input
@@ -154,7 +165,16 @@ class MapCanvas(QGraphicsView):
             self.viewport().setCursor(Qt.CursorShape.ClosedHandCursor)
             event.accept()
             return
+        if event.button() == Qt.MouseButton.LeftButton and not self._grabbable(event):
+            self._band_from = event.position().toPoint()  # empty canvas: a rubber band
         super().mousePressEvent(event)
+
+    def _grabbable(self, event: QMouseEvent) -> bool:
+        """Whether an item under the cursor takes the left button (rooms, walls, grips)."""
+        return any(
+            item.acceptedMouseButtons() & Qt.MouseButton.LeftButton
+            for item in self.items(event.position().toPoint())
+        )
 
     def mouseMoveEvent(self, event: QMouseEvent) -> None:
         p = self.mapToScene(event.position().toPoint())
@@ -166,9 +186,27 @@ class MapCanvas(QGraphicsView):
             self.pan_by(d.x(), d.y())
             event.accept()
             return
+        if self._band_from is not None:
+            band = QRect(self._band_from, event.position().toPoint()).normalized()
+            if self._band.isVisible() or band.width() + band.height() >= 6:
+                self._band.setGeometry(band)
+                self._band.show()
+            event.accept()
+            return
         super().mouseMoveEvent(event)
 
     def mouseReleaseEvent(self, event: QMouseEvent) -> None:
+        if self._band_from is not None:
+            self._band_from = None
+            if self._band.isVisible():
+                self._band.hide()
+                rect = self.mapToScene(self._band.geometry()).boundingRect()
+                modifiers = event.modifiers() & (
+                    Qt.KeyboardModifier.ShiftModifier | Qt.KeyboardModifier.ControlModifier
+                )
+                self.areaSelected.emit(rect, bool(modifiers))
+                event.accept()
+                return
         if self._pan_from is not None:
             self._pan_from = None
             self.viewport().setCursor(
@@ -231,34 +269,76 @@ class MapCanvas(QGraphicsView):
         s = self.pixels_per_metre
         return next((g for g in GRID_STEPS if g * s >= 12), GRID_STEPS[-1])
 
-    def drawForeground(self, painter: QPainter, rect: QRectF) -> None:
-        painter.save()
-        painter.resetTransform()
-        painter.setRenderHint(QPainter.RenderHint.Antialiasing)
-        self._draw_scale_bar(painter)
-        painter.restore()
+    def resizeEvent(self, event: QResizeEvent) -> None:
+        super().resizeEvent(event)
+        self.scale_bar.place()
 
-    def _draw_scale_bar(self, painter: QPainter) -> None:
-        s = self.pixels_per_metre
-        metres = next((m for m in reversed(SCALE_BAR_STEPS) if m * s <= 160), SCALE_BAR_STEPS[0])
-        length = metres * s
-        x, y = 18.0, self.viewport().height() - 22.0
-        box = QRectF(x - 8, y - 22, length + 64, 34)
-        painter.setPen(Qt.PenStyle.NoPen)
-        painter.setBrush(QColor(255, 255, 255, 215))
-        painter.drawRoundedRect(box, 4, 4)
-        dark = QColor(40, 40, 44)
-        painter.setPen(QPen(dark, 1.2))
-        half = length / 2
-        painter.fillRect(QRectF(x, y - 4, half, 5), dark)
-        painter.setBrush(Qt.BrushStyle.NoBrush)
-        painter.drawRect(QRectF(x, y - 4, length, 5))
-        font = QFont()
-        font.setPointSizeF(8.0)
-        painter.setFont(font)
-        label = f"{metres:g} m"
-        painter.drawText(QPointF(x, y - 8), "0")
-        painter.drawText(
-            QPointF(x + length - painter.fontMetrics().horizontalAdvance(label) / 2, y - 8), label
+
+class ScaleBar(QWidget):
+    """The scale bar and grid step, pinned to the canvas's bottom-left corner.
+
+    A child of the view, above its viewport, not of the viewport: a scroll moves the
+    viewport's pixels (and its children) but never this widget, so it neither travels
+    with the map nor leaves ghosts, and the map under it repaints by itself."""
+
+    MARGIN = 10
+
+    def __init__(self, canvas: MapCanvas):
+        super().__init__(canvas)
+        self.canvas = canvas
+        self.setObjectName("scale_bar")
+        self.setAttribute(Qt.WidgetAttribute.WA_TransparentForMouseEvents)
+        self.setFocusPolicy(Qt.FocusPolicy.NoFocus)
+        self._metres = 1.0
+        self._length = 10.0
+
+    def _label_font(self) -> QFont:
+        font = QFont(self.font())
+        font.setPointSizeF(max(7.5, font.pointSizeF() * 0.85))
+        return font
+
+    def place(self) -> None:
+        """Size for the current zoom and sit in the viewport's bottom-left corner."""
+        s = self.canvas.pixels_per_metre
+        self._metres = next(
+            (m for m in reversed(SCALE_BAR_STEPS) if m * s <= 160), SCALE_BAR_STEPS[0]
         )
-        painter.drawText(QPointF(x + length + 10, y + 2), f"grid {self.grid_step():g} m")
+        self._length = self._metres * s
+        fm = QFontMetrics(self._label_font())
+        label = fm.horizontalAdvance(f"{self._metres:g} m")
+        grid = fm.horizontalAdvance(f"grid {self.canvas.grid_step():g} m")
+        width = int(math.ceil(self._length + label / 2 + grid + 36))
+        height = int(math.ceil(fm.height() + 22))
+        vp = self.canvas.viewport().geometry()
+        self.setGeometry(
+            vp.left() + self.MARGIN, vp.bottom() - self.MARGIN - height + 1, width, height
+        )
+        self.raise_()
+        self.update()
+
+    def paintEvent(self, _event: QPaintEvent) -> None:
+        painter = QPainter(self)
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+        painter.setPen(QPen(QColor(0, 0, 0, 40), 1.0))
+        painter.setBrush(QColor(255, 255, 255))
+        painter.drawRoundedRect(QRectF(self.rect()).adjusted(0.5, 0.5, -0.5, -0.5), 4, 4)
+        font = self._label_font()
+        painter.setFont(font)
+        fm = painter.fontMetrics()
+        dark = QColor(40, 40, 44)
+        x, y = 10.0, self.height() - 8.0
+        length = self._length
+        painter.fillRect(QRectF(x, y - 5, length / 2, 5), dark)
+        painter.setPen(QPen(dark, 1.2))
+        painter.setBrush(Qt.BrushStyle.NoBrush)
+        painter.drawRect(QRectF(x, y - 5, length, 5))
+        label = f"{self._metres:g} m"
+        base = y - 9
+        painter.drawText(QPointF(x - fm.horizontalAdvance("0") / 2, base), "0")
+        painter.drawText(QPointF(x + length - fm.horizontalAdvance(label) / 2, base), label)
+        painter.setPen(QColor(90, 90, 96))
+        painter.drawText(
+            QPointF(x + length + fm.horizontalAdvance(label) / 2 + 14, y),
+            f"grid {self.canvas.grid_step():g} m",
+        )
+        painter.end()

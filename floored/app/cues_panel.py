@@ -128,6 +128,16 @@ class CuesPanel(QWidget):
             self.status.setStyleSheet("")
             self.status.setText(f"Running {', '.join(names or [])}…")
 
+    def reset(self) -> None:
+        """Forget what the runs on the previous document did."""
+        for page in self.pages.values():
+            page.result.setText("Not run yet")
+            page.result.setStyleSheet("color: #666")
+            self.toolbox.setItemText(self.toolbox.indexOf(page), page.record.name)
+        self.progress.setValue(0)
+        self.status.setStyleSheet("")
+        self.status.setText("Ready")
+
     def set_progress(self, fraction: float) -> None:
         self.progress.setValue(int(round(1000 * fraction)))
 

@@ -15,8 +15,8 @@ def error(parent: QWidget | None, title: str, text: str) -> None:
     QMessageBox.critical(parent, title, text)
 
 
-def ask_save_changes(parent: QWidget | None, name: str) -> str:
-    """'save', 'discard' or 'cancel' for a document with unsaved changes."""
+def save_changes_box(parent: QWidget | None, name: str) -> QMessageBox:
+    """The unsaved-changes question, with a mnemonic on every button."""
     box = QMessageBox(
         QMessageBox.Icon.Warning,
         "Unsaved changes",
@@ -28,6 +28,18 @@ def ask_save_changes(parent: QWidget | None, name: str) -> str:
     )
     box.setInformativeText("Your changes will be lost if you don't save them.")
     box.setDefaultButton(QMessageBox.StandardButton.Save)
+    for button, text in (
+        (QMessageBox.StandardButton.Save, "&Save"),
+        (QMessageBox.StandardButton.Discard, "Do&n't Save"),
+        (QMessageBox.StandardButton.Cancel, "&Cancel"),
+    ):
+        box.button(button).setText(text)
+    return box
+
+
+def ask_save_changes(parent: QWidget | None, name: str) -> str:
+    """'save', 'discard' or 'cancel' for a document with unsaved changes."""
+    box = save_changes_box(parent, name)
     answer = box.exec()
     return {
         QMessageBox.StandardButton.Save: "save",
@@ -46,6 +58,20 @@ def ask_restore(parent: QWidget | None, name: str, when: str) -> bool:
         QMessageBox.StandardButton.Yes,
     )
     return answer == QMessageBox.StandardButton.Yes
+
+
+def confirm(parent: QWidget | None, title: str, text: str, action: str) -> bool:
+    """Whether to go on with something that cannot be had otherwise (``action`` names
+    the button that goes on; Cancel is the default)."""
+    box = QMessageBox(
+        QMessageBox.Icon.Warning, title, text, QMessageBox.StandardButton.NoButton, parent
+    )
+    go = box.addButton(action, QMessageBox.ButtonRole.AcceptRole)
+    cancel = box.addButton(QMessageBox.StandardButton.Cancel)
+    cancel.setText("&Cancel")
+    box.setDefaultButton(cancel)
+    box.exec()
+    return box.clickedButton() is go
 
 
 def open_path(parent: QWidget | None, folder: str) -> str | None:

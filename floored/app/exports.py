@@ -15,11 +15,11 @@ from floored.app.settings import Settings
 from floored.errors import InputError, one_line_error
 
 FORMATS: tuple[tuple[str, str, str, str], ...] = (
-    ("dxf", "plan", "DXF drawing…", "DXF drawings (*.dxf)"),
-    ("png", "plan", "PNG plan…", "PNG images (*.png)"),
-    ("png", "occupancy", "PNG occupancy map…", "PNG images (*.png)"),
-    ("svg", "plan", "SVG plan…", "SVG drawings (*.svg)"),
-    ("geojson", "plan", "GeoJSON…", "GeoJSON (*.geojson *.json)"),
+    ("dxf", "plan", "&DXF drawing…", "DXF drawings (*.dxf)"),
+    ("png", "plan", "&PNG plan…", "PNG images (*.png)"),
+    ("png", "occupancy", "PNG &occupancy map…", "PNG images (*.png)"),
+    ("svg", "plan", "&SVG plan…", "SVG drawings (*.svg)"),
+    ("geojson", "plan", "&GeoJSON…", "GeoJSON (*.geojson *.json)"),
 )
 """(format, style, menu text, file filter)."""
 
@@ -47,6 +47,17 @@ class ExportMenu(QObject):
         self.settings = settings
         self.widget = parent
         self.actions: dict[tuple[str, str], QAction] = {}
+        self._folder: tuple[int, Path] | None = None
+        """(document generation, folder) of the last export of the open document."""
+
+    def folder(self) -> Path:
+        """Where the export dialog opens: where this document was last exported, else
+        beside the document, else the last folder of any file dialog."""
+        if self._folder is not None and self._folder[0] == self.session.generation:
+            return self._folder[1]
+        if self.session.path is not None:
+            return self.session.path.resolve().parent
+        return Path(self.settings.last_dir())
 
     def fill(self, menu: QMenu) -> None:
         for to, style, text, _filter in FORMATS:
@@ -66,7 +77,7 @@ class ExportMenu(QObject):
             else self.session.doc.name or "floor"
         )
         suffix = "-occupancy" if style == "occupancy" else ""
-        suggested = str(Path(self.settings.last_dir()) / f"{base}{suffix}.{to}")
+        suggested = str(self.folder() / f"{base}{suffix}.{to}")
         path = dialogs.save_path(self.widget, f"Export {to.upper()}", suggested, filters)
         if not path:
             return []
@@ -81,7 +92,8 @@ class ExportMenu(QObject):
             return []
         finally:
             QGuiApplication.restoreOverrideCursor()
-        self.settings.set_last_dir(Path(path).resolve().parent)
+        self._folder = (self.session.generation, Path(path).resolve().parent)
+        self.settings.set_last_dir(self._folder[1])
         self.message.emit("Exported " + ", ".join(str(p) for p in written))
         return written
 

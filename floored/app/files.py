@@ -16,10 +16,11 @@ from dataclasses import dataclass
 from datetime import datetime
 from pathlib import Path
 
-from PySide6.QtCore import QLockFile, QObject, QTimer, Signal, Slot
+from PySide6.QtCore import QLockFile, QObject, QStandardPaths, QTimer, Signal, Slot
 from PySide6.QtWidgets import QWidget
 
 from floored.app import dialogs
+from floored.app import settings as settings_module
 from floored.app.session import Session
 from floored.app.settings import Settings, data_dir
 from floored.app.workers import Pool, Task
@@ -46,6 +47,16 @@ class Recovery:
 def recovery_dir() -> Path:
     """Where recovery copies live."""
     return data_dir() / "recovery"
+
+
+def legacy_recovery_dirs() -> list[Path]:
+    """Where earlier versions kept recovery copies (``floored/floored``), still looked
+    in so that an upgrade does not lose a crashed session's changes."""
+    if settings_module._data_override is not None:
+        return []
+    location = QStandardPaths.writableLocation(QStandardPaths.StandardLocation.AppDataLocation)
+    old = Path(location) / "recovery" if location else None
+    return [old] if old is not None and old != recovery_dir() else []
 
 
 class FileController(QObject):
@@ -97,10 +108,13 @@ class FileController(QObject):
         except Exception as exc:  # noqa: BLE001 - a bug, still one line and no crash
             dialogs.error(self.widget, "Cannot open document", f"{path}: {one_line_error(exc)}")
             return False
+        from floored.app.launch import place_of
+
         self.discard_recovery()
-        self.session.set_document(doc, path)
+        self.session.set_document(doc, *place_of(path, None))
         self.settings.add_recent(path)
-        self.settings.set_last_dir(Path(path).resolve().parent)
+        if self.session.path is not None:  # never suggest saving into a bundled folder
+            self.settings.set_last_dir(Path(path).resolve().parent)
         self.recentChanged.emit()
         self.message.emit(f"Opened {path}")
         return True
@@ -113,9 +127,13 @@ class FileController(QObject):
 
     def save_as(self) -> bool:
         """Ask where, then save."""
+        from floored.app.launch import is_bundled
+
+        folder = Path(self.settings.last_dir())
+        if is_bundled(folder / "x"):
+            folder = Path.home()
         suggested = str(
-            self.session.path
-            or Path(self.settings.last_dir()) / f"{self.session.doc.name or 'floor'}.floored.json"
+            self.session.path or folder / f"{self.session.doc.name or 'floor'}.floored.json"
         )
         path = dialogs.save_path(self.widget, "Save document as", suggested)
         if not path:
@@ -151,8 +169,8 @@ class FileController(QObject):
 
     # -- recovery
 
-    def _paths(self, ident: str) -> tuple[Path, Path, Path]:
-        folder = recovery_dir()
+    def _paths(self, ident: str, folder: Path | None = None) -> tuple[Path, Path, Path]:
+        folder = folder or recovery_dir()
         return (
             folder / f"{ident}.floored.json",
             folder / f"{ident}.meta.json",
@@ -218,14 +236,18 @@ class FileController(QObject):
     def pending_recoveries(self) -> list[Recovery]:
         """Recovery copies left by windows that did not close cleanly."""
         found = []
-        folder = recovery_dir()
-        if not folder.is_dir():
-            return []
+        for folder in [recovery_dir(), *legacy_recovery_dirs()]:
+            if folder.is_dir():
+                found += self._recoveries_in(folder)
+        return found
+
+    def _recoveries_in(self, folder: Path) -> list[Recovery]:
+        found = []
         for meta in sorted(folder.glob("*.meta.json")):
             ident = meta.name[: -len(".meta.json")]
             if ident == self.ident:
                 continue
-            document, _, lock_path = self._paths(ident)
+            document, _, lock_path = self._paths(ident, folder)
             lock = QLockFile(str(lock_path))
             lock.setStaleLockTime(0)
             if not lock.tryLock(0):  # a running editor's copy

@@ -10,6 +10,23 @@ from floored.registry import Registry
 
 SAMPLE = Path(__file__).resolve().parents[2] / "resources" / "lab.floored.json"
 """The bundled sample: a simulated crowdsourced lab with its truth."""
+BUNDLED_DIRS = (SAMPLE.parent, Path(__file__).resolve().parents[1])
+"""Folders shipped with floored (the resources, the package): never saved over."""
+
+
+def is_bundled(path: str | Path) -> bool:
+    """Whether ``path`` is a file shipped with floored (a sample, a package resource)."""
+    resolved = Path(path).resolve()
+    return any(resolved.is_relative_to(folder) for folder in BUNDLED_DIRS)
+
+
+def place_of(path: str | Path | None, title: str | None) -> tuple[Path | None, str | None]:
+    """Where a document opened from ``path`` is saved, and its title: a bundled file
+    opens as an untitled copy, so that Save asks where to save it."""
+    if path is None or not is_bundled(path):
+        return (Path(path) if path is not None else None), title
+    name = Path(path).name.removesuffix(".json").removesuffix(".floored")
+    return None, f"{name} (sample copy)"
 
 
 def load_sample() -> tuple[Document, Path | None, str]:

@@ -211,6 +211,8 @@ class MapScene(QGraphicsScene):
                     pen.setDashPattern([5.0, 3.0])
                 elif mark.state == "rejected":
                     pen.setDashPattern([1.5, 3.0])
+                elif mark.state == "stale":
+                    pen.setDashPattern([2.0, 2.0])
                 item.setPen(pen)
                 item.setAcceptedMouseButtons(Qt.MouseButton.NoButton)
             for point in geometry_points(geom):

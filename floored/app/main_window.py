@@ -9,8 +9,8 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from PySide6.QtCore import Qt, QTimer
-from PySide6.QtGui import QCloseEvent
+from PySide6.QtCore import QRectF, Qt, QTimer
+from PySide6.QtGui import QCloseEvent, QShowEvent
 from PySide6.QtWidgets import (
     QDockWidget,
     QLabel,
@@ -18,7 +18,9 @@ from PySide6.QtWidgets import (
     QUndoView,
     QWidget,
 )
-from shapely.geometry import LineString
+from shapely.geometry import LineString, box
+from shapely.geometry.base import BaseGeometry
+from shapely.ops import unary_union
 
 from floored.app import dialogs
 from floored.app.canvas import MapCanvas
@@ -34,13 +36,26 @@ from floored.app.plugins_dialog import PluginsDialog
 from floored.app.proposals_panel import ProposalsPanel
 from floored.app.session import Session
 from floored.app.settings import Settings
-from floored.app.window_actions import SHORTCUTS, build_actions, build_menus, build_toolbar
+from floored.app.window_actions import (
+    SHORTCUTS,
+    accept_all_text,
+    build_actions,
+    build_menus,
+    build_toolbar,
+)
 from floored.app.workers import CueJob, CueRunner, Evaluator, Pool
 from floored.cues.api import Proposal
 from floored.geometry import ring_polygon
 from floored.model import Document
 from floored.pipeline import CueRun
 from floored.registry import Registry
+
+WIDE = 1440
+"""Window width (logical pixels) from which docks go on both sides of the canvas."""
+CANVAS_SHARE = 0.6
+"""The share of the window's width the default layout leaves the canvas."""
+MIN_RESTORED_SHARE = 0.4
+"""A restored layout that leaves the canvas less than this is replaced by the default."""
 
 
 def default_registry() -> Registry:
@@ -76,6 +91,9 @@ class MainWindow(QMainWindow):
         self._truth_copy = None
         self._available: dict[str, bool] = {}
         self._run_generation = -1
+        self._run_baseline: frozenset[int] = frozenset()
+        self._baselines: dict[str, frozenset[int]] = {}
+        """Proposal key -> the direct edits done when its cue ran (see :meth:`stale_keys`)."""
         self.last_error = ""
         self.setCentralWidget(self.canvas)
 
@@ -93,32 +111,84 @@ class MainWindow(QMainWindow):
         build_toolbar(self)
         self._build_status()
         self._connect()
-        self._restore_settings()
-        if self.settings.window_state()[0] is None:  # first start: large, but on screen
+        self._layout_checked = False
+        self._needs_layout = False
+        self.layout_restored = self._restore_settings()
+        """Whether the window has the layout saved last time (it fits this screen)."""
+        if not self.layout_restored:  # first start, or a layout for another screen
             screen = self.screen().availableGeometry() if self.screen() else None
             width = min(1600, int(screen.width() * 0.92)) if screen else 1600
             height = min(1000, int(screen.height() * 0.92)) if screen else 1000
             self.resize(width, height)
-            self.default_dock_sizes()
+            self._needs_layout = True  # laid out on showing, at the size it is shown at
         self.session.set_document(Document(), None, title="untitled")
 
     # ------------------------------------------------------------------ building
 
-    def default_dock_sizes(self) -> None:
-        """Docks that leave the canvas at least half the window."""
+    def default_layout(self) -> None:
+        """Docks for the window's width that leave the canvas at least
+        :data:`CANVAS_SHARE` of it: below :data:`WIDE`, one column on the right (the
+        cues and layers tabbed behind the proposals, the history behind the metrics);
+        from there, layers and cues on the left, proposals and metrics on the right."""
+        self._needs_layout = False
         w, h = max(self.width(), 640), max(self.height(), 480)
         d = self.docks
-        self.resizeDocks(
-            [d["layers"], d["proposals"]],
-            [min(290, int(w * 0.19)), min(430, int(w * 0.27))],
-            Qt.Orientation.Horizontal,
-        )
-        self.resizeDocks(
-            [d["layers"], d["cues"]], [int(h * 0.24), int(h * 0.56)], Qt.Orientation.Vertical
-        )
-        self.resizeDocks(
-            [d["proposals"], d["metrics"]], [int(h * 0.47), int(h * 0.33)], Qt.Orientation.Vertical
-        )
+        left, right = Qt.DockWidgetArea.LeftDockWidgetArea, Qt.DockWidgetArea.RightDockWidgetArea
+        for dock in d.values():  # from scratch, so that calling it again changes nothing
+            dock.setFloating(False)
+            self.removeDockWidget(dock)
+        if w < WIDE:
+            for key in ("proposals", "metrics", "cues", "layers", "history"):
+                self.addDockWidget(right, d[key])
+            self.splitDockWidget(d["proposals"], d["metrics"], Qt.Orientation.Vertical)
+            self.tabifyDockWidget(d["proposals"], d["cues"])
+            self.tabifyDockWidget(d["cues"], d["layers"])
+            self.tabifyDockWidget(d["metrics"], d["history"])
+            self._settle()
+            column = int(w * (1 - CANVAS_SHARE) * 0.8)
+            self.resizeDocks([d["proposals"]], [column], Qt.Orientation.Horizontal)
+            self.resizeDocks(
+                [d["proposals"], d["metrics"]],
+                [int(h * 0.52), int(h * 0.40)],
+                Qt.Orientation.Vertical,
+            )
+        else:
+            self.addDockWidget(left, d["layers"])
+            self.splitDockWidget(d["layers"], d["cues"], Qt.Orientation.Vertical)
+            self.addDockWidget(right, d["proposals"])
+            self.splitDockWidget(d["proposals"], d["metrics"], Qt.Orientation.Vertical)
+            self.tabifyDockWidget(d["metrics"], d["history"])
+            self._settle()
+            self.resizeDocks(
+                [d["layers"], d["proposals"]],
+                [min(290, int(w * 0.165)), min(440, int(w * 0.225))],
+                Qt.Orientation.Horizontal,
+            )
+            self.resizeDocks(
+                [d["layers"], d["cues"]], [int(h * 0.26), int(h * 0.62)], Qt.Orientation.Vertical
+            )
+            self.resizeDocks(
+                [d["proposals"], d["metrics"]],
+                [int(h * 0.50), int(h * 0.40)],
+                Qt.Orientation.Vertical,
+            )
+        for dock in d.values():
+            dock.show()
+        d["proposals"].raise_()
+        d["metrics"].raise_()
+        current = self.proposals_panel.tree.currentItem()
+        if current is not None:  # the docks changed size: keep the selection in view
+            QTimer.singleShot(0, lambda: self.proposals_panel.tree.scrollToItem(current))
+
+    def default_dock_sizes(self) -> None:
+        """The default layout (the name ``bench/gui_speed.py`` calls)."""
+        self.default_layout()
+
+    def _settle(self) -> None:
+        """Lay the re-added docks out now, so that the sizes asked next apply to them."""
+        for dock in self.docks.values():
+            dock.show()
+        self.layout().activate()
 
     def _dock(self, key: str, title: str, widget: QWidget, area: Qt.DockWidgetArea) -> QDockWidget:
         dock = QDockWidget(title, self)
@@ -144,6 +214,11 @@ class MainWindow(QMainWindow):
         metrics.raise_()
         self.setCorner(Qt.Corner.BottomLeftCorner, left)
         self.setCorner(Qt.Corner.BottomRightCorner, right)
+        self.setDockOptions(
+            QMainWindow.DockOption.AnimatedDocks
+            | QMainWindow.DockOption.AllowTabbedDocks
+            | QMainWindow.DockOption.AllowNestedDocks
+        )
 
     def _build_status(self) -> None:
         bar = self.statusBar()
@@ -154,7 +229,9 @@ class MainWindow(QMainWindow):
         self.coords_label.setMinimumWidth(190)
         self.coords_label.setAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
         for label in (self.selection_label, self.mode_label, self.zoom_label, self.coords_label):
+            label.setContentsMargins(10, 0, 4, 0)
             bar.addPermanentWidget(label)
+        bar.setStyleSheet("QStatusBar::item { border: none; border-left: 1px solid #d4d4d0; }")
 
     def _connect(self) -> None:
         s = self.session
@@ -177,8 +254,14 @@ class MainWindow(QMainWindow):
         self.runner.finished.connect(self._on_runs_finished)
         self.proposals_panel.selected.connect(self._on_proposal_selected)
         self.proposals_panel.acceptRequested.connect(self.accept)
-        self.proposals_panel.rejectRequested.connect(self.reject)
+        self.proposals_panel.rejectRequested.connect(self.reject_many)
+        self.proposals_panel.selectedMany.connect(self._on_many_selected)
+        self.canvas.areaSelected.connect(self.select_in_area)
         self.proposals_panel.threshold.valueChanged.connect(self.settings.set_accept_threshold)
+        self.proposals_panel.threshold.valueChanged.connect(
+            lambda value: self.act_accept_all.setText(accept_all_text(value))
+        )
+        self.proposals_panel.reviewable.connect(self._update_review_actions)
         self.evaluator.evaluated.connect(self.metrics_panel.show_result)
         self.evaluator.busy.connect(self.metrics_panel.set_busy)
         self.evaluator.failed.connect(lambda _l, e: self.show_error_message(f"Evaluation: {e}"))
@@ -186,26 +269,66 @@ class MainWindow(QMainWindow):
         self.files.message.connect(self.status)
         self.exports.message.connect(self.status)
 
-    def _restore_settings(self) -> None:
+    def screen_key(self) -> str:
+        """The screen a layout is saved for: its logical size and pixel ratio."""
+        screen = self.screen()
+        if screen is None:
+            return ""
+        g = screen.availableGeometry()
+        return f"{g.width()}x{g.height()}@{screen.devicePixelRatio():g}"
+
+    def _layout_fits(self) -> bool:
+        """Whether the restored geometry lies on one screen's available area."""
+        frame = self.frameGeometry()
+        screens = [s.availableGeometry() for s in self.screen().virtualSiblings()]
+        return any(
+            g.width() >= frame.width() and g.height() >= frame.height() and g.intersects(frame)
+            for g in screens
+        )
+
+    def _restore_settings(self) -> bool:
+        """Layers, threshold and the saved layout; False when there was no layout, or
+        it was saved for another screen or does not fit this one (then dropped)."""
+        restored = False
         geometry, state = self.settings.window_state()
-        if geometry is not None:
-            self.restoreGeometry(geometry)
-        if state is not None:
-            self.restoreState(state)
+        if geometry is not None and self.settings.window_screen() == self.screen_key():
+            restored = self.restoreGeometry(geometry) and self._layout_fits()
+            if restored and state is not None:
+                restored = self.restoreState(state)
+        if geometry is not None and not restored:
+            self.settings.clear_window_state()
         for layer_key, item in self.layers_panel.items.items():
             default = item.checkState(0) == Qt.CheckState.Checked
             visible = self.settings.layer_visible(layer_key, default)
             self.layers_panel.set_visible(layer_key, visible)
             self.scene.set_layer_visible(layer_key, visible)
         self.proposals_panel.threshold.setValue(self.settings.accept_threshold())
+        return restored
+
+    def showEvent(self, event: QShowEvent) -> None:
+        if self._needs_layout:
+            self.default_layout()
+        super().showEvent(event)
+        if not self._layout_checked:
+            self._layout_checked = True
+            QTimer.singleShot(0, self._check_layout)
+
+    def _check_layout(self) -> None:
+        """A restored layout that squeezes the canvas gives way to the default one."""
+        if self.canvas.width() < MIN_RESTORED_SHARE * self.width():
+            self.default_layout()
 
     # ------------------------------------------------------------------ documents
 
     def open_document(
         self, doc: Document, path: str | Path | None = None, title: str | None = None
     ) -> None:
-        """Show ``doc`` (already loaded), replacing the open one without asking."""
+        """Show ``doc`` (already loaded), replacing the open one without asking; a
+        bundled sample opens as an untitled copy."""
+        from floored.app.launch import place_of
+
         self.files.discard_recovery()
+        path, title = place_of(path, title)
         self.session.set_document(doc, path, title=title)
 
     def open_path(self, path: str | Path) -> bool:
@@ -245,15 +368,19 @@ class MainWindow(QMainWindow):
         doc = self.session.doc
         self.setWindowTitle(f"{self.session.title}[*] — floored")
         self.setWindowModified(self.session.modified)
+        self.runner.cancel()
+        self._baselines.clear()
         self.proposals_panel.clear()
+        self.cues_panel.reset()
         self.scene.set_highlight(None)
+        self.scene.set_proposals([])
+        self.selection_label.setText("")
         self.scene.set_data(doc)
         self._refresh_map()
         self.canvas.update_scene_rect()
         self.fit()
         self._truth_copy = None
         self.evaluator.forget()
-        self.runner.cancel()
         has_truth = doc.truth is not None
         self.metrics_panel.set_available(has_truth)
         available = {"truth": has_truth, "samples": bool(doc.landmarks), "traces": bool(doc.traces)}
@@ -296,12 +423,35 @@ class MainWindow(QMainWindow):
         if self._map_dirty:
             self._refresh_map()
 
+    def stale_keys(self, proposals: list[Proposal]) -> set[str]:
+        """Keys of the proposals whose objects were edited, moved or deleted after
+        their cue ran (or whose edits since were undone): they wait for a new run."""
+        out: set[str] = set()
+        changed: dict[frozenset[int], set[str]] = {}
+        for p in proposals:
+            baseline = self._baselines.get(p.key)
+            if baseline is None:
+                continue
+            if baseline not in changed:
+                changed[baseline] = self.session.changed_since(baseline)
+            if changed[baseline] & set(p.objects):
+                out.add(p.key)
+        return out
+
     def _refresh_review(self) -> None:
         accepted, rejected = self.session.review_states()
+        proposals = self.proposals_panel.proposals()
+        stale = self.stale_keys(proposals)
         states = {}
-        for p in self.proposals_panel.proposals():
+        for p in proposals:
             states[p.key] = (
-                "rejected" if p.key in rejected else "accepted" if p.key in accepted else "pending"
+                "rejected"
+                if p.key in rejected
+                else "accepted"
+                if p.key in accepted
+                else "stale"
+                if p.key in stale
+                else "pending"
             )
         self.proposals_panel.refresh(states)
         self.scene.set_proposals(
@@ -372,6 +522,7 @@ class MainWindow(QMainWindow):
             self.status("A cue run is already going")
             return
         self._run_generation = self.session.generation
+        self._run_baseline = self.session.done_edits()
         if self.runner.run(self.session.snapshot(), jobs):
             names = [job.cue_class.name for job in jobs]
             self.cues_panel.set_running(True, names)
@@ -384,15 +535,20 @@ class MainWindow(QMainWindow):
             return  # proposals for a document that is no longer open
         self.cues_panel.show_run(run)
         if not run.error and not run.canceled:
+            for p in run.proposals:
+                self._baselines[p.key] = self._run_baseline
             self.proposals_panel.set_run(run.cue_id, run.name, run.proposals)
             self._refresh_review()
         if run.error:
             self.show_error_message(f"cue {run.name} failed: {run.error}")
 
     def _on_runs_finished(self, runs: list[CueRun]) -> None:
-        self.cues_panel.finish(runs)
         self.act_cancel.setEnabled(False)
         self.act_run_all.setEnabled(True)
+        if self._run_generation != self.session.generation:
+            self.cues_panel.set_running(False)  # a run for the document closed since
+            return
+        self.cues_panel.finish(runs)
         if self.proposals_panel.current() is None:
             self.proposals_panel.next_pending()
         errors = [r for r in runs if r.error]
@@ -406,6 +562,17 @@ class MainWindow(QMainWindow):
 
     def accept(self, proposals: list[Proposal]) -> int:
         """Accept proposals through the undo stack; move on to the next one."""
+        stale = self.stale_keys(proposals)
+        if stale:
+            proposals = [p for p in proposals if p.key not in stale]
+            self.show_error_message(
+                f"{len(stale)} stale proposal{'s' * (len(stale) != 1)} not accepted: "
+                "their objects changed after the cue ran; run it again"
+            )
+        if not proposals:
+            return 0
+        if not self._may_solve([p for p in proposals if _solves_when_accepted(p)], "Accept"):
+            return 0
         if self.show_before:
             self.set_before(False)
         n = self.session.accept(proposals)
@@ -414,22 +581,82 @@ class MainWindow(QMainWindow):
             self.proposals_panel.next_pending()
         return n
 
+    def _may_solve(self, solving: list[Proposal], verb: str) -> bool:
+        """Ask before a solve replaces direct edits (Undo brings them back)."""
+        lost = self.session.edits_a_solve_replaces() if solving else []
+        if not lost:
+            return True
+        shown = "; ".join(lost[:3]) + (f"; and {len(lost) - 3} more" if len(lost) > 3 else "")
+        n = len(lost)
+        return dialogs.confirm(
+            self,
+            "Solve the plan again",
+            f"{verb}ing {solving[0].message!r}"
+            + (f" and {len(solving) - 1} more" if len(solving) > 1 else "")
+            + " solves the plan again from the evidence, which replaces "
+            f"{n} direct edit{'s' * (n != 1)} made since the last solve ({shown}). "
+            "Undo brings them back.",
+            f"&{verb} and solve",
+        )
+
+    def reject_many(self, proposals: list[Proposal]) -> int:
+        """Reject proposals as one undo step; move on to the next one."""
+        if len(proposals) == 1:
+            return int(self.reject(proposals[0]))
+        accepted, _rejected = self.session.review_states()
+        solving = [p for p in proposals if p.key in accepted and _solves_when_accepted(p)]
+        if not self._may_solve(solving, "Reject"):
+            return 0
+        n = self.session.reject_many(proposals)
+        if n:
+            self.status(f"Rejected {n} proposals: the cues will not propose them again")
+            self.proposals_panel.next_pending()
+        return n
+
+    def proposal_geometry(self, proposal: Proposal) -> BaseGeometry | None:
+        """Where a proposal is on the canvas: its geometry, or the elements it names."""
+        if proposal.geometry is not None:
+            return proposal.geometry
+        return objects_geometry(self.session.current_map(), proposal.objects)
+
+    def select_in_area(self, rect: QRectF, add: bool = False) -> int:
+        """Select the listed proposals that a model rectangle touches (a rubber band);
+        ``add`` keeps the ones already selected. Returns how many are selected."""
+        area = box(rect.left(), rect.top(), rect.right(), rect.bottom())
+        inside = [
+            p
+            for p in self.proposals_panel.proposals()
+            if (geom := self.proposal_geometry(p)) is not None and geom.intersects(area)
+        ]
+        n = self.proposals_panel.select_many(inside, add=add)
+        self.status(f"{n} proposal{'s' * (n != 1)} selected" if n else "No proposal there")
+        return n
+
+    def _on_many_selected(self, proposals: list[Proposal]) -> None:
+        parts = [g for p in proposals if (g := self.proposal_geometry(p)) is not None]
+        self.scene.set_highlight(unary_union(parts) if parts else None)
+
     def reject(self, proposal: Proposal) -> bool:
+        accepted, _rejected = self.session.review_states()
+        taken_back = proposal.key in accepted and _solves_when_accepted(proposal)
+        if not self._may_solve([proposal] if taken_back else [], "Reject"):
+            return False
         ok = self.session.reject(proposal)
         if ok:
             self.status("Rejected: the cue will not propose it again")
             self.proposals_panel.next_pending()
         return ok
 
+    def _update_review_actions(self, accept: bool, reject: bool, accept_all: bool) -> None:
+        self.act_accept.setEnabled(accept)
+        self.act_reject.setEnabled(reject)
+        self.act_accept_all.setEnabled(accept_all)
+
     def _on_proposal_selected(self, proposal: Proposal | None) -> None:
         if proposal is None:
             self.scene.set_highlight(None)
             return
-        geom = (
-            proposal.geometry
-            if proposal.geometry is not None
-            else objects_geometry(self.session.current_map(), proposal.objects)
-        )
+        geom = self.proposal_geometry(proposal)
         self.scene.set_highlight(geom)
         rect = geometry_rect(geom)
         if rect is not None:
@@ -491,9 +718,19 @@ class MainWindow(QMainWindow):
         self.evaluator.stop()
         self.pool.wait(10000)
         self.files.shutdown()
-        self.settings.set_window_state(self.saveGeometry(), self.saveState())
+        self.settings.set_window_state(self.saveGeometry(), self.saveState(), self.screen_key())
         self.settings.sync()
         event.accept()
+
+
+def _solves_when_accepted(proposal: Proposal) -> bool:
+    """Whether accepting (or taking back) ``proposal`` solves the plan again."""
+    from floored.app.session import solves
+
+    try:
+        return solves(proposal.fix())
+    except Exception:  # noqa: BLE001 - a fix that cannot be built is reported on accept
+        return False
 
 
 def _ratio(pixels_per_metre: float, dpi: float = 96.0) -> str:

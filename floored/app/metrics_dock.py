@@ -8,7 +8,7 @@ from collections.abc import Callable
 
 import numpy as np
 from PySide6.QtCore import Qt
-from PySide6.QtGui import QBrush, QColor, QFont
+from PySide6.QtGui import QBrush, QColor, QFont, QShowEvent
 from PySide6.QtWidgets import (
     QHeaderView,
     QLabel,
@@ -44,6 +44,22 @@ ROWS: tuple[Row, ...] = (
 )
 """The rows of the table, in the order of the paper's tables."""
 
+SHORT = {
+    "Landmark error p50": "Landmark p50",
+    "Landmark error p90": "Landmark p90",
+    "Orientation error p50": "Orientation p50",
+    "Orientation error p90": "Orientation p90",
+    "Whole map precision": "Map precision",
+    "Whole map recall": "Map recall",
+    "Whole map F-score": "Map F-score",
+    "Room IoU (mean)": "Room IoU",
+}
+"""Row labels that fit a narrow dock; the full name is the tooltip."""
+HEADERS = ("Before", "After", "Change")
+"""The uncorrected map, the current one (as the Before/After switch names them)."""
+WIDEST = ("−100.0%", "−99.99 m", "−180.0°", "0.000")
+"""The widest texts a value column shows."""
+
 
 def _text(value: float, fmt: str) -> str:
     return "—" if value is None or not math.isfinite(value) else fmt.format(value)
@@ -58,13 +74,26 @@ class MetricsPanel(QWidget):
         layout.setContentsMargins(4, 4, 4, 4)
         self.table = QTableWidget(len(ROWS), 3)
         self.table.setObjectName("metrics")
-        self.table.setHorizontalHeaderLabels(["Uncorrected", "Current", "Change"])
-        self.table.setVerticalHeaderLabels([r[0] for r in ROWS])
+        self.table.setHorizontalHeaderLabels(list(HEADERS))
+        header = self.table.horizontalHeaderItem(0)
+        header.setToolTip("The uncorrected map: what the data implies before any cue")
+        self.table.horizontalHeaderItem(1).setToolTip("The current map")
+        self.table.horizontalHeaderItem(2).setToolTip("After minus before, green when better")
+        self.table.setVerticalHeaderLabels([SHORT.get(r[0], r[0]) for r in ROWS])
+        for row, (name, *_rest) in enumerate(ROWS):
+            self.table.verticalHeaderItem(row).setToolTip(name)
         self.table.setEditTriggers(QTableWidget.EditTrigger.NoEditTriggers)
         self.table.setSelectionMode(QTableWidget.SelectionMode.NoSelection)
         self.table.setAlternatingRowColors(True)
-        self.table.verticalHeader().setDefaultSectionSize(21)
-        self.table.horizontalHeader().setSectionResizeMode(QHeaderView.ResizeMode.Stretch)
+        self.table.setWordWrap(False)
+        fm = self.table.fontMetrics()
+        self.table.verticalHeader().setDefaultSectionSize(fm.height() + 6)
+        self.table.verticalHeader().setSectionResizeMode(QHeaderView.ResizeMode.Fixed)
+        columns = self.table.horizontalHeader()
+        columns.setSectionResizeMode(QHeaderView.ResizeMode.Stretch)
+        self.column_width = max(fm.horizontalAdvance(t) for t in (*WIDEST, *HEADERS)) + 14
+        """The narrowest a value column may be and still show every value whole."""
+        columns.setMinimumSectionSize(self.column_width)
         layout.addWidget(self.table, 1)
         self.status = QLabel("")
         self.status.setStyleSheet("color: #666")
@@ -72,6 +101,17 @@ class MetricsPanel(QWidget):
         layout.addWidget(self.status)
         self.results: dict[str, Evaluation] = {}
         self.set_available(False)
+
+    def showEvent(self, event: QShowEvent) -> None:
+        super().showEvent(event)
+        self._fit_width()
+
+    def _fit_width(self) -> None:
+        """Never narrower than the row labels and three whole value columns."""
+        labels = self.table.verticalHeader().sizeHint().width()
+        scroll = self.table.verticalScrollBar().sizeHint().width()
+        frame = 2 * self.table.frameWidth() + 8
+        self.table.setMinimumWidth(labels + 3 * self.column_width + scroll + frame)
 
     def set_available(self, has_truth: bool) -> None:
         """A document without a truth has nothing to compare with."""
@@ -111,10 +151,15 @@ class MetricsPanel(QWidget):
             if math.isfinite(a) and math.isfinite(b) and abs(b - a) > 1e-12:
                 d = b - a
                 text = fmt.format(abs(d))
-                item.setText(("+" if d > 0 else "−") + text.lstrip("-"))
-                good = (d > 0) == better
-                item.setForeground(QBrush(QColor(46, 125, 50) if good else QColor(179, 38, 30)))
-                item.setFont(bold)
+                if text == fmt.format(0.0):  # a change too small to show: no colour
+                    item.setText("±" + text)
+                    item.setForeground(QBrush(QColor(120, 120, 120)))
+                else:
+                    item.setText(("+" if d > 0 else "−") + text.lstrip("-"))
+                    good = (d > 0) == better
+                    colour = QColor(46, 125, 50) if good else QColor(179, 38, 30)
+                    item.setForeground(QBrush(colour))
+                    item.setFont(bold)
             item.setTextAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
             self.table.setItem(row, 2, item)
 

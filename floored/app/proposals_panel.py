@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import html
 
-from PySide6.QtCore import Qt, Signal
+from PySide6.QtCore import QItemSelectionModel, Qt, Signal
 from PySide6.QtGui import QBrush, QColor, QFont
 from PySide6.QtWidgets import (
     QAbstractItemView,
@@ -29,12 +29,19 @@ from PySide6.QtWidgets import (
 from floored.cues.api import Proposal
 
 ROLE = Qt.ItemDataRole.UserRole
-STATE_TEXT = {"pending": "", "accepted": "✓ accepted", "rejected": "✗ rejected"}
+STATE_TEXT = {
+    "pending": "",
+    "accepted": "✓ accepted",
+    "rejected": "✗ rejected",
+    "stale": "⚠ stale",
+}
 STATE_COLOUR = {
     "pending": QColor(40, 40, 40),
     "accepted": QColor(46, 125, 50),
     "rejected": QColor(179, 38, 30),
+    "stale": QColor(138, 94, 0),
 }
+STALE_HINT = "Its objects changed after the cue ran: run the cue again to accept it."
 
 
 def _kind_title(kind: str) -> str:
@@ -48,7 +55,12 @@ class ProposalsPanel(QWidget):
     """The current Proposal, or None."""
     acceptRequested = Signal(list)
     """Proposals to accept, as one step."""
-    rejectRequested = Signal(object)
+    rejectRequested = Signal(list)
+    """Proposals to reject, as one step."""
+    selectedMany = Signal(list)
+    """Several proposals are selected (a rubber band, Shift- or Ctrl-click)."""
+    reviewable = Signal(bool, bool, bool)
+    """Whether Accept, Reject and Accept all have something to act on now."""
 
     def __init__(self, parent: QWidget | None = None):
         super().__init__(parent)
@@ -65,14 +77,16 @@ class ProposalsPanel(QWidget):
         self.tree.setColumnCount(3)
         self.tree.setHeaderLabels(["Proposal", "Conf.", "State"])
         self.tree.setUniformRowHeights(True)
+        self.tree.setIndentation(12)
         self.tree.setAlternatingRowColors(True)
-        self.tree.setSelectionMode(QAbstractItemView.SelectionMode.SingleSelection)
+        self.tree.setSelectionMode(QAbstractItemView.SelectionMode.ExtendedSelection)
         header = self.tree.header()
         header.setStretchLastSection(False)
         header.setSectionResizeMode(0, QHeaderView.ResizeMode.Stretch)
         header.setSectionResizeMode(1, QHeaderView.ResizeMode.ResizeToContents)
         header.setSectionResizeMode(2, QHeaderView.ResizeMode.ResizeToContents)
         self.tree.currentItemChanged.connect(self._current_changed)
+        self.tree.itemSelectionChanged.connect(self._selection_changed)
         layout.addWidget(self.tree, 1)
         self.details = QLabel("")
         self.details.setObjectName("proposal_details")
@@ -140,7 +154,9 @@ class ProposalsPanel(QWidget):
         self._rebuild()
 
     def clear(self) -> None:
+        """Forget every run and review state (another document was opened)."""
         self._runs.clear()
+        self._states = {}
         self._rebuild()
 
     def proposals(self) -> list[Proposal]:
@@ -207,6 +223,7 @@ class ProposalsPanel(QWidget):
             self.selected.emit(None)
         self._update_summary()
         self._update_buttons()
+        self._show_details(self.current())
 
     def _paint(self, item: QTreeWidgetItem) -> None:
         p: Proposal = item.data(0, ROLE)
@@ -224,20 +241,34 @@ class ProposalsPanel(QWidget):
         if not props:
             self.summary.setText("Run cues to get proposals.")
             return
-        counts = {"pending": 0, "accepted": 0, "rejected": 0}
+        counts = {"pending": 0, "accepted": 0, "rejected": 0, "stale": 0}
         for p in props:
             counts[self.state(p)] += 1
         self.summary.setText(
             f"{counts['pending']} to review · {counts['accepted']} accepted · "
             f"{counts['rejected']} rejected"
+            + (f" · {counts['stale']} stale" if counts["stale"] else "")
         )
 
+    def selected_proposals(self) -> list[Proposal]:
+        """The selected proposals in panel order (the current one when none is)."""
+        chosen = [leaf.data(0, ROLE) for leaf in self._leaves if leaf.isSelected()]
+        if not chosen and self.current() is not None:
+            chosen = [self.current()]
+        return chosen
+
+    def _targets(self, *states: str) -> list[Proposal]:
+        return [p for p in self.selected_proposals() if self.state(p) in states]
+
     def _update_buttons(self) -> None:
-        p = self.current()
-        pending = p is not None and self.state(p) == "pending"
-        self.accept_button.setEnabled(pending)
-        self.reject_button.setEnabled(pending)
-        self.accept_all_button.setEnabled(any(self.state(q) == "pending" for q in self.proposals()))
+        accept, reject = self._targets("pending"), self._targets("pending", "stale")
+        self.accept_button.setEnabled(bool(accept))
+        self.reject_button.setEnabled(bool(reject))
+        self.accept_button.setText(f"Accept {len(accept)}" if len(accept) > 1 else "Accept")
+        self.reject_button.setText(f"Reject {len(reject)}" if len(reject) > 1 else "Reject")
+        any_pending = any(self.state(q) == "pending" for q in self.proposals())
+        self.accept_all_button.setEnabled(any_pending)
+        self.reviewable.emit(bool(accept), bool(reject), any_pending)
 
     # -- selection and navigation
 
@@ -251,6 +282,45 @@ class ProposalsPanel(QWidget):
                 self.tree.setCurrentItem(leaf)
                 return True
         return False
+
+    def select_many(self, proposals: list[Proposal], add: bool = False) -> int:
+        """Select these proposals (added to the selection with ``add``) without moving
+        the view; returns how many are selected."""
+        wanted = {id(p) for p in proposals}
+        self.tree.blockSignals(True)
+        if not add:
+            self.tree.clearSelection()
+        first = None
+        for leaf in self._leaves:
+            if id(leaf.data(0, ROLE)) in wanted:
+                leaf.setSelected(True)
+                first = first or leaf
+        if first is not None and not add:
+            self.tree.setCurrentItem(first, 0, QItemSelectionModel.SelectionFlag.NoUpdate)
+            self.tree.scrollToItem(first)
+        self.tree.blockSignals(False)
+        self._selection_changed()
+        return len(self.selected_proposals())
+
+    def _selection_changed(self) -> None:
+        self._update_buttons()
+        chosen = self.selected_proposals()
+        if len(chosen) > 1:
+            self._show_many(chosen)
+            self.selectedMany.emit(chosen)
+        else:
+            self._show_details(self.current())
+
+    def _show_many(self, chosen: list[Proposal]) -> None:
+        counts: dict[str, int] = {}
+        for p in chosen:
+            counts[self.state(p)] = counts.get(self.state(p), 0) + 1
+        states = " · ".join(f"{n} {state}" for state, n in counts.items())
+        self.details.setText(
+            f"<b>{len(chosen)} proposals selected</b><br>"
+            f"<span style='color:#666'>{states}</span><br>"
+            "<span style='color:#888'>Accept or Reject acts on all of them, as one step.</span>"
+        )
 
     def _current_changed(self, item: QTreeWidgetItem | None, _old: object) -> None:
         p = item.data(0, ROLE) if item is not None else None
@@ -272,6 +342,7 @@ class ProposalsPanel(QWidget):
             f"confidence {p.confidence:.2f} · </span>"
             f"<span style='color:{colour}'>{state}</span><br>"
             f"<span style='color:#888'>on {html.escape(', '.join(p.objects))}</span>"
+            + (f"<br><span style='color:{colour}'>{STALE_HINT}</span>" if state == "stale" else "")
         )
 
     def _index(self) -> int:
@@ -302,14 +373,16 @@ class ProposalsPanel(QWidget):
     # -- review
 
     def accept_current(self) -> None:
-        p = self.current()
-        if p is not None and self.state(p) == "pending":
-            self.acceptRequested.emit([p])
+        """Accept the selected pending proposals (the current one), as one step."""
+        chosen = self._targets("pending")
+        if chosen:
+            self.acceptRequested.emit(chosen)
 
     def reject_current(self) -> None:
-        p = self.current()
-        if p is not None and self.state(p) == "pending":
-            self.rejectRequested.emit(p)
+        """Reject the selected proposals still to review (the current one), as one step."""
+        chosen = self._targets("pending", "stale")
+        if chosen:
+            self.rejectRequested.emit(chosen)
 
     def accept_all(self) -> None:
         """Accept every pending proposal with confidence at least the threshold."""

@@ -20,12 +20,40 @@ from floored.adjust.engine import (
     accepted_keys_of,
     merged,
 )
-from floored.app.undo import ModelUndoCommand, accepted_keys
+from floored.app.staleness import touched_ids
+from floored.app.undo import ModelUndoCommand, accepted_keys, done_edits
 from floored.commands import Command, MacroCommand, RejectCommand, rejected_keys
 from floored.cues.api import Proposal
 from floored.errors import one_line_error
 from floored.mapping import build_uncorrected_map
 from floored.model import Document, FloorMap
+
+
+def solves(command: Command) -> bool:
+    """Whether ``command`` solves the plan again (builds it anew from the evidence)."""
+    if isinstance(command, ConstraintCommand):
+        return True
+    return isinstance(command, MacroCommand) and any(solves(c) for c in command.commands)
+
+
+class MarkOptimized(Command):
+    """Set the plan's source to ``"optimized"``: a plan changed by accepted proposals is
+    optimised however its fixes changed it (a constraint solve does this itself, see
+    :func:`floored.adjust.plan.build_plan`; plain map edits keep the source they copy)."""
+
+    text = "mark the plan optimized"
+
+    def __init__(self) -> None:
+        self._before: str | None = None
+
+    def do(self, doc: Document) -> None:
+        if doc.map is not None:
+            self._before = doc.map.source
+            doc.map.source = "optimized"
+
+    def undo(self, doc: Document) -> None:
+        if doc.map is not None and self._before is not None:
+            doc.map.source = self._before
 
 
 class Session(QObject):
@@ -51,6 +79,8 @@ class Session(QObject):
         """Grows with every newly opened document (results for an older one are stale)."""
         self._restored_dirty = False
         self._uncorrected: FloorMap | None = None
+        self._touched: dict[int, frozenset[str]] = {}
+        """serial -> ids, of every direct edit made on this document (done or not)."""
         self.stack.indexChanged.connect(self._on_index)
         self.stack.cleanChanged.connect(self._on_clean)
 
@@ -69,6 +99,7 @@ class Session(QObject):
         self.path = Path(path) if path is not None else None
         self.title = title or (self.path.name if self.path else (doc.name or "untitled"))
         self._uncorrected = None
+        self._touched = {}
         self._restored_dirty = modified
         self.revision += 1
         self.generation += 1
@@ -105,20 +136,57 @@ class Session(QObject):
 
     # -- changing it
 
-    def push(self, command: Command, accepted: Iterable[str] = ()) -> bool:
+    def push(self, command: Command, accepted: Iterable[str] = (), *, edit: bool = True) -> bool:
         """Run ``command`` and make it the newest undo step; False (and :attr:`error`)
-        when it raised, leaving the document as it was."""
+        when it raised, leaving the document as it was. An ``edit`` records the plan
+        elements it changed, which makes proposals on them stale (:meth:`changed_since`)."""
+        before = self.current_map() if edit else None
         try:
             command.do(self.doc)
         except Exception as exc:  # noqa: BLE001 - a failing fix must not take the editor down
             self.error.emit(f"{command.text}: {one_line_error(exc)}")
             return False
-        self.stack.push(
-            ModelUndoCommand(
-                self.doc, command, done=True, accepted=accepted, on_error=self.error.emit
-            )
+        touched = touched_ids(before, self.current_map()) if edit else frozenset()
+        step = ModelUndoCommand(
+            self.doc,
+            command,
+            done=True,
+            accepted=accepted,
+            touched=touched,
+            on_error=self.error.emit,
         )
+        if touched:
+            self._touched[step.serial] = touched
+        self.stack.push(step)
         return True
+
+    def edits_a_solve_replaces(self) -> list[str]:
+        """The direct edits in the plan now that solving it again would replace (those
+        done since its last solve): a solve builds the plan from the evidence and the
+        accepted constraints (:class:`floored.adjust.engine.ConstraintCommand`)."""
+        out: list[str] = []
+        for i in range(self.stack.index()):
+            step = self.stack.command(i)
+            if not isinstance(step, ModelUndoCommand):
+                continue
+            if solves(step.command):
+                out = []
+            elif step.touched:
+                out.append(step.text())
+        return out
+
+    def done_edits(self) -> frozenset[int]:
+        """The direct edits that are done now (a baseline for :meth:`changed_since`)."""
+        return frozenset(done_edits(self.stack))
+
+    def changed_since(self, baseline: frozenset[int]) -> set[str]:
+        """Ids of the plan elements that differ from when ``baseline`` was taken: touched
+        by an edit done since, or by one undone since."""
+        now = self.done_edits()
+        ids: set[str] = set()
+        for serial in now ^ baseline:
+            ids |= self._touched.get(serial, frozenset())
+        return ids
 
     def accept(self, proposals: list[Proposal], text: str | None = None) -> int:
         """Accept proposals as one undo step.
@@ -151,7 +219,7 @@ class Session(QObject):
                     self.error.emit(f"accepting {built[0][0].key}: {one_line_error(exc)}")
                     return 0
             else:
-                self._push_done(step, label, [p for p, _ in built])
+                self._push_done(self._optimized(step, label), label, [p for p, _ in built])
                 return len(built)
         done: list[Command] = []
         accepted: list[Proposal] = []
@@ -171,8 +239,16 @@ class Session(QObject):
         else:
             label = text or f"Accept {len(done)} proposals"
             step = MacroCommand(label, done)
-        self._push_done(step, label, accepted)
+        self._push_done(self._optimized(step, label), label, accepted)
         return len(done)
+
+    def _optimized(self, step: Command, label: str) -> Command:
+        """``step`` (done), and the plan marked optimised with it when it is not yet."""
+        if self.doc.map is None or self.doc.map.source == "optimized":
+            return step
+        mark = MarkOptimized()
+        mark.do(self.doc)
+        return MacroCommand(label, [step, mark])
 
     def _push_done(self, step: Command, label: str, accepted: list[Proposal]) -> None:
         """Put a step that is already done on the stack. Proposals accepted as
@@ -198,9 +274,24 @@ class Session(QObject):
         reject = RejectCommand(proposal.key, text=text)
         taken = [c for c in accepted_constraints(self.doc) if c.key == proposal.key]
         if not taken:
-            return self.push(reject)
+            return self.push(reject, edit=False)
         remove = ConstraintCommand(f"take back {proposal.key}", taken, remove=True)
-        return self.push(MacroCommand(text, [remove, reject]))
+        return self.push(MacroCommand(text, [remove, reject]), edit=False)
+
+    def reject_many(self, proposals: list[Proposal]) -> int:
+        """Reject several proposals as one undo step (accepted ones are taken out of the
+        plan in the same step, with one solve); returns how many."""
+        unique = list({p.key: p for p in proposals}.values())
+        if len(unique) <= 1:
+            return int(self.reject(unique[0])) if unique else 0
+        keys = {p.key for p in unique}
+        text = f"Reject {len(unique)} proposals"
+        commands: list[Command] = []
+        taken = [c for c in accepted_constraints(self.doc) if c.key in keys]
+        if taken:
+            commands.append(ConstraintCommand(f"take back {len(taken)}", taken, remove=True))
+        commands += [RejectCommand(p.key, text=f"Reject: {p.message}") for p in unique]
+        return len(unique) if self.push(MacroCommand(text, commands), edit=False) else 0
 
     # -- review state
 

@@ -36,11 +36,13 @@ def use_directory(folder: str | Path) -> None:
 
 
 def data_dir() -> Path:
-    """The application data folder (QStandardPaths AppDataLocation unless moved)."""
+    """The application data folder, ``floored`` in the user's data folder
+    (``~/.local/share/floored``), unless moved. Not AppDataLocation: that is
+    organisation/application, ``floored/floored``."""
     if _data_override is not None:
         return _data_override
-    location = QStandardPaths.writableLocation(QStandardPaths.StandardLocation.AppDataLocation)
-    return Path(location or Path.home() / ".floored")
+    location = QStandardPaths.writableLocation(QStandardPaths.StandardLocation.GenericDataLocation)
+    return Path(location) / APPLICATION if location else Path.home() / ".floored"
 
 
 class Settings:
@@ -88,9 +90,19 @@ class Settings:
             state if isinstance(state, QByteArray) else None,
         )
 
-    def set_window_state(self, geometry: QByteArray, state: QByteArray) -> None:
+    def window_screen(self) -> str:
+        """The screen (logical size and pixel ratio) the layout was saved on."""
+        return str(self.qsettings.value("window/screen", ""))
+
+    def set_window_state(self, geometry: QByteArray, state: QByteArray, screen: str = "") -> None:
         self.qsettings.setValue("window/geometry", geometry)
         self.qsettings.setValue("window/state", state)
+        self.qsettings.setValue("window/screen", screen)
+
+    def clear_window_state(self) -> None:
+        """Forget the saved layout (it does not fit the screen)."""
+        for key in ("window/geometry", "window/state", "window/screen"):
+            self.qsettings.remove(key)
 
     # -- layers and review
 

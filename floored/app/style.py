@@ -105,6 +105,7 @@ STATE_COLOURS = {
     "pending": rgba(240, 120, 10, 190),
     "accepted": rgba(46, 157, 79, 150),
     "rejected": rgba(200, 69, 59, 130),
+    "stale": rgba(120, 120, 120, 150),
     "proposed": rgba(224, 155, 0),
 }
 """Proposal review states and corner statuses."""

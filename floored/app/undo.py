@@ -7,12 +7,15 @@ shortcuts and the QUndoView all drive the same exact do/undo the command line us
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable, Iterable
 
 from PySide6.QtGui import QUndoCommand, QUndoStack
 
 from floored.commands import Command
 from floored.model import Document
+
+_SERIALS = itertools.count(1)
 
 
 class ModelUndoCommand(QUndoCommand):
@@ -21,7 +24,10 @@ class ModelUndoCommand(QUndoCommand):
     ``done``: the command was already applied (the session runs it first so that an
     exception surfaces as an error message, not half a push), so the first ``redo``
     that QUndoStack.push makes is skipped. ``accepted`` holds the keys of the
-    proposals this step accepts, from which the review states are derived.
+    proposals this step accepts, from which the review states are derived;
+    ``touched`` the ids of the plan elements a direct edit changed (see
+    :mod:`floored.app.staleness`). ``serial`` names the step for as long as the
+    process runs.
     """
 
     def __init__(
@@ -32,12 +38,15 @@ class ModelUndoCommand(QUndoCommand):
         done: bool = False,
         text: str | None = None,
         accepted: Iterable[str] = (),
+        touched: Iterable[str] = (),
         on_error: Callable[[str], None] | None = None,
     ):
         super().__init__(text or command.text)
         self.doc = doc
         self.command = command
         self.accepted = tuple(accepted)
+        self.touched = frozenset(touched)
+        self.serial = next(_SERIALS)
         self._skip = done
         self._on_error = on_error
 
@@ -69,3 +78,13 @@ def accepted_keys(stack: QUndoStack) -> set[str]:
         if isinstance(command, ModelUndoCommand):
             keys.update(command.accepted)
     return keys
+
+
+def done_edits(stack: QUndoStack) -> dict[int, frozenset[str]]:
+    """serial -> touched ids of the direct edits that are done (below the index)."""
+    out: dict[int, frozenset[str]] = {}
+    for i in range(stack.index()):
+        command = stack.command(i)
+        if isinstance(command, ModelUndoCommand) and command.touched:
+            out[command.serial] = command.touched
+    return out

@@ -31,6 +31,7 @@ SHORTCUTS = (
     ("B", "before / after"),
     ("Drag a room", "move it; grips move a vertex; the round grip rotates"),
     ("Delete", "delete the selected room or wall"),
+    ("Drag on empty canvas", "select the proposals it touches (Shift adds); A / R act on all"),
     ("Ctrl+Z / Ctrl+Shift+Z", "undo / redo"),
 )
 
@@ -56,6 +57,11 @@ def _action(
     action.triggered.connect(lambda _=False: slot())
     w.addAction(action)
     return action
+
+
+def accept_all_text(threshold: float) -> str:
+    """The menu text of Accept all, which says its threshold (no dialog, no ellipsis)."""
+    return f"Accept all at or &above {threshold:.2f}"
 
 
 def build_actions(w: MainWindow) -> None:
@@ -139,8 +145,14 @@ def build_actions(w: MainWindow) -> None:
     w.act_next = a("&Next proposal", w.proposals_panel.next, QKeySequence("N"))
     w.act_previous = a("&Previous proposal", w.proposals_panel.previous, QKeySequence("P"))
     w.act_accept_all = a(
-        "Accept all &above…", w.proposals_panel.accept_all, QKeySequence("Shift+A")
+        accept_all_text(w.proposals_panel.threshold.value()),
+        w.proposals_panel.accept_all,
+        QKeySequence("Shift+A"),
+        tip="Accept every pending proposal at least as sure as the threshold of the "
+        "Proposals panel, as one undo step",
     )
+    for action in (w.act_accept, w.act_reject, w.act_accept_all):
+        action.setEnabled(False)  # until the proposals panel has something to act on
     w.act_plugins = a("&Plugins…", w.show_plugins)
     w.act_shortcuts = a("&Keyboard shortcuts", w.show_shortcuts)
     w.act_about = a("&About floored", w.show_about)

@@ -145,6 +145,7 @@ class DialogRecorder:
         self.restore_answer = True
         self.open_answer: str | None = None
         self.save_path_answer: str | None = None
+        self.confirm_answer = True
         self.asked: list[str] = []
 
     def install(self, monkeypatch) -> None:
@@ -156,10 +157,15 @@ class DialogRecorder:
         monkeypatch.setattr(dialogs, "ask_restore", self._ask_restore)
         monkeypatch.setattr(dialogs, "open_path", lambda _p, _f: self.open_answer)
         monkeypatch.setattr(dialogs, "save_path", lambda *_a: self.save_path_answer)
+        monkeypatch.setattr(dialogs, "confirm", self._confirm)
 
     def _ask_save(self, _parent, name):
         self.asked.append(f"save {name}")
         return self.save_answer
+
+    def _confirm(self, _parent, title, text, _action):
+        self.asked.append(f"confirm {title}: {text}")
+        return self.confirm_answer
 
     def _ask_restore(self, _parent, name, _when):
         self.asked.append(f"restore {name}")

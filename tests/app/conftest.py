@@ -82,8 +82,9 @@ def make_window(qtbot, dialog):
             registry=registry or make_registry(CornerCue, DeleteRoomsCue), autosave_ms=3_600_000
         )
         qtbot.addWidget(window)
-        window.resize(*size)
-        window.default_dock_sizes()
+        if not window.layout_restored:
+            window.resize(*size)
+            window.default_layout()
         window.show()
         qtbot.waitExposed(window)
         if doc is not None:

@@ -53,7 +53,7 @@ def test_run_one_cue_with_its_parameters(qtbot, window):
 def test_a_cue_that_raises_shows_its_error(qtbot, make_window, raw_doc):
     window = make_window(raw_doc, registry=make_registry(CornerCue, RaisingCue))
     runs = run_all(qtbot, window)
-    assert runs[1].error.startswith("RuntimeError: boom in the cue")
+    assert "RuntimeError: boom in the cue" in runs[1].error  # the pipeline words it
     panel = window.cues_panel
     assert "boom in the cue" in panel.status.text()
     assert "boom in the cue" in panel.pages["test-raises"].result.text()

@@ -33,7 +33,7 @@ def test_floored_without_a_command_opens_the_sample(qapp, dialog):
     assert cli.main([]) == 0
     title, landmarks, canvas_width = seen[0]
     assert landmarks > 0 and canvas_width >= 250  # on the small offscreen screen too
-    assert title in ("lab.floored.json", "lab (simulated)")
+    assert title in ("lab (sample copy)", "lab (simulated)")
 
 
 def test_floored_gui_doc(qapp, dialog, raw_doc, tmp_path):

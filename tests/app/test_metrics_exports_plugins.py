@@ -90,13 +90,14 @@ def test_plugins_dialog_lists_every_record(qtbot, window, tmp_path):
 
 
 def test_window_layout_is_kept(qtbot, make_window, raw_doc):
-    window = make_window(raw_doc)
+    window = make_window(raw_doc, size=(780, 740))  # it fits the offscreen screen
     window.docks["metrics"].hide()
-    window.resize(1234, 777)
+    window.resize(781, 741)
     window.close()
-    again = make_window(raw_doc, size=(1234, 777))
+    again = make_window(raw_doc, size=(781, 741))
     assert not again.docks["metrics"].isVisible()
     assert again.docks["proposals"].isVisible()
+    assert (again.width(), again.height()) == (781, 741)
 
 
 def test_shortcut_help(window, dialog):
@@ -107,6 +108,6 @@ def test_shortcut_help(window, dialog):
     assert window.act_undo.shortcut().toString() == "Ctrl+Z"
     assert (
         window.proposals_panel.tree.selectionMode()
-        == window.proposals_panel.tree.SelectionMode.SingleSelection
+        == window.proposals_panel.tree.SelectionMode.ExtendedSelection  # rubber band, Shift
     )
     assert Qt.Key.Key_A

@@ -1,14 +1,18 @@
-"""A screenshot of the main window at 1600x1000, reviewing the bundled lab with the
-built-in cues. ``FLOORED_SCREENSHOT=docs/screenshot.png pytest tests/app -k screenshot``
-writes it where the README shows it; otherwise it goes to a temporary folder."""
+"""Screenshots of the main window reviewing the bundled lab with the built-in cues: at
+1600 x 1000, at 1024 x 700, and at 1.5x scale (in a process of its own, see
+``window_probe.py``). ``FLOORED_SCREENSHOT=docs/screenshot.png`` writes the 1600 x 1000
+one where the README shows it; ``FLOORED_SCREENSHOTS=DIR`` writes all three into DIR;
+otherwise they go to a temporary folder."""
 
 from __future__ import annotations
 
 import os
 from pathlib import Path
 
-from app_helpers import CornerCue, DeleteRoomsCue, make_registry, run_all, wait_metrics
+from app_helpers import CornerCue, DeleteRoomsCue, make_registry
+from layout_checks import clipped_metrics, review_like_a_person
 from PySide6.QtGui import QImage
+from test_layout import probe
 
 from floored.registry import Registry
 
@@ -20,35 +24,47 @@ def builtin_or_test_cues() -> Registry:
     return make_registry(CornerCue, DeleteRoomsCue)
 
 
-def test_screenshot(qtbot, qapp, make_window, lab_doc, tmp_path):
-    window = make_window(lab_doc, path=None, registry=builtin_or_test_cues(), size=(1600, 1000))
-    window.session.title = "lab.floored.json"
-    window.setWindowTitle("lab.floored.json[*] — floored")
-    run_all(qtbot, window, timeout=30000)
-    panel = window.proposals_panel
-    props = panel.proposals()
-    sure = [p for p in props if p.confidence >= 0.9]
-    if sure:
-        window.accept(sure[: max(1, len(sure) - 2)])
-    corners = window.cues_panel.pages.get("corners")
-    if corners is not None:  # corners need the accepted hallways: run them again
-        with qtbot.waitSignal(window.runner.finished, timeout=30000):
-            corners.run.click()
-        window.accept([p for p in panel.proposals() if p.cue == "corners"][:-1])
-    rejected = next((p for p in panel.proposals() if panel.state(p) == "pending"), None)
-    if rejected is not None:
-        window.reject(rejected)
-    pending = [p for p in panel.proposals() if panel.state(p) == "pending"]
-    if pending:
-        panel.select(pending[len(pending) // 2])
-    window.flush()
-    window.fit()
-    wait_metrics(qtbot, window, timeout=30000)
-    qapp.processEvents()
-    image: QImage = window.grab().toImage()
-    assert (image.width(), image.height()) == (1600, 1000)
-    colours = {image.pixel(x, y) for x in range(0, 1600, 7) for y in range(0, 1000, 7)}
+def target(tmp_path: Path, name: str) -> Path:
+    folder = os.environ.get("FLOORED_SCREENSHOTS")
+    path = Path(folder) / name if folder else tmp_path / name
+    path.parent.mkdir(parents=True, exist_ok=True)
+    return path
+
+
+def check_drawn(image: QImage, size: tuple[int, int]) -> None:
+    assert (image.width(), image.height()) == size
+    colours = {image.pixel(x, y) for x in range(0, size[0], 7) for y in range(0, size[1], 7)}
     assert len(colours) > 100  # a drawn window, not a blank one
-    target = Path(os.environ.get("FLOORED_SCREENSHOT") or tmp_path / "screenshot.png")
-    target.parent.mkdir(parents=True, exist_ok=True)
-    assert image.save(str(target))
+
+
+def test_screenshots(qtbot, qapp, make_window, tmp_path):
+    window = make_window(None, registry=builtin_or_test_cues(), size=(1600, 1000))
+    review_like_a_person(window, qapp)
+    window.setWindowTitle("lab.floored.json[*] — floored")
+    image = window.grab().toImage()
+    check_drawn(image, (1600, 1000))
+    assert clipped_metrics(window) == []
+    readme = os.environ.get("FLOORED_SCREENSHOT")
+    assert image.save(str(Path(readme) if readme else target(tmp_path, "screenshot-1600x1000.png")))
+    if readme:
+        assert image.save(str(target(tmp_path, "screenshot-1600x1000.png")))
+
+    window.resize(1024, 700)
+    window.default_layout()
+    qapp.processEvents()
+    window.fit()
+    qapp.processEvents()
+    image = window.grab().toImage()
+    check_drawn(image, (1024, 700))
+    assert window.canvas.width() >= 0.6 * 1024
+    assert clipped_metrics(window) == []
+    assert image.save(str(target(tmp_path, "screenshot-1024x700.png")))
+
+
+def test_screenshot_at_one_and_a_half_times(tmp_path):
+    shot = target(tmp_path, "screenshot-1.5x.png")
+    report = probe(tmp_path, 1.5, "--size", "1024", "700", "--shot", str(shot))
+    assert report["saved"] and report["image"] == [1536, 1050]
+    assert report["clipped"] == []
+    assert report["canvas"][0] >= 0.6 * 1024
+    check_drawn(QImage(str(shot)), (1536, 1050))
