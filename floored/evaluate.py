@@ -168,10 +168,13 @@ def evaluate_map(floor_map: FloorMap, truth: Truth, doc: Document | None = None)
 def aligned_geometry(geom: BaseGeometry, align: dict[str, float]) -> BaseGeometry:
     """``geom`` turned and moved by an alignment. Turning valid polygons whose parts
     nearly touch can make them overlap by a rounding error, and GEOS then measures
-    intersections larger than either area (a recall of 101%): the result is repaired."""
+    intersections larger than either area (a recall of 101%): the result is repaired,
+    by structure (parts unioned, holes subtracted): the default "linework" repair can
+    turn a part that grazes another's hole inside out and lose hundreds of square metres
+    (seen on a simulated office: 4415 m2 of plan measured as 3745 m2)."""
     turned = affinity.rotate(geom, align["rotation_deg"], origin=(align["cx"], align["cy"]))
     shifted = affinity.translate(turned, align["dx"], align["dy"])
-    return shifted if shifted.is_valid else shapely.make_valid(shifted)
+    return shifted if shifted.is_valid else shapely.make_valid(shifted, method="structure")
 
 
 def _aligned_errors(floor_map: FloorMap, truth: Truth, moved) -> np.ndarray:  # noqa: ANN001

@@ -116,3 +116,29 @@ def test_an_aligned_map_stays_valid_when_turning_makes_its_parts_overlap():
     moved = aligned_geometry(built, align)
     assert moved.is_valid
     assert moved.intersection(moved.envelope).area <= moved.area + 1e-9
+
+
+def test_an_aligned_map_keeps_its_area_when_turning_makes_a_hole_graze_its_outline():
+    # The hallway loop of an optimised office plan (seed 3) and a room beside it: turned
+    # by the alignment, one of the loop's holes touches its outline, and the default
+    # (linework) repair turned the room inside out, measuring the plan 670 m2 short.
+    from pathlib import Path
+
+    import shapely
+
+    from floored.evaluate import aligned_geometry
+
+    built = shapely.from_wkt(
+        (Path(__file__).parent / "data" / "office-plan-hole-graze.wkt").read_text()
+    )
+    assert built.is_valid
+    align = {
+        "rotation_deg": -0.6125000000000002,
+        "cx": 44.45059558259802,
+        "cy": 25.355669559016537,
+        "dx": 0.465625,
+        "dy": -0.603125,
+    }
+    moved = aligned_geometry(built, align)
+    assert moved.is_valid
+    assert moved.area == pytest.approx(built.area, rel=1e-6)
