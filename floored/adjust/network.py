@@ -58,6 +58,17 @@ class NetworkParams:
     """Segments meeting at less than this are one bent hallway, not a junction."""
     node_spacing_m: float = 4.0
     """Distance between deformation nodes along a segment."""
+    bundle_widths: float = 1.6
+    """Parallel segments farther apart than ``merge_offset_m`` but closer than this many
+    hallway widths, overlapping along most of the shorter (``bundle_overlap``), are one
+    hallway walked by walks that the input placed a few metres apart (a bad match of a
+    walk to the map): there is no room for a wall with rooms between them. The shorter
+    becomes an offset *bundle* of the longer, with its own chain of nodes, which the solve
+    pulls onto the hallway's centreline when the hallway is held straight (so the walks
+    are warped onto it, and the plan draws one hallway instead of two side by side). 0
+    turns this off."""
+    bundle_overlap: float = 0.5
+    """... overlapping along at least this share of the shorter one's length."""
 
 
 @dataclass
@@ -75,6 +86,13 @@ class Segment:
     nodes: list[int] = field(default_factory=list)
     """Deformation nodes along it, in the order of their station."""
     stations: list[float] = field(default_factory=list)
+    bundles: list[np.ndarray] = field(default_factory=list)
+    """Trace points of walks placed beside the hallway, each bundle (n, 2) to be pulled
+    onto it (see ``NetworkParams.bundle_widths``)."""
+    chains: list[list[int]] = field(default_factory=list)
+    """Each bundle's own chain of deformation nodes, in the order of their station."""
+    runs: list[tuple[int, int, int]] = field(default_factory=list)
+    """The walk runs it is made of: (trace index, first point, last point)."""
 
     @property
     def length(self) -> float:
@@ -135,7 +153,7 @@ class HallwayNetwork:
         if at is None:
             at = {}
             for s in self.segments:
-                for n in s.nodes:
+                for n in s.nodes + [n for chain in s.chains for n in chain]:
                     at.setdefault(n, []).append(s.id)
             self.__dict__["_at"] = at
         return at.get(node, [])
@@ -200,13 +218,15 @@ class _Run:
     s0: float
     s1: float
     points: np.ndarray
+    walk: tuple[int, int, int] = (-1, 0, 0)
+    """Which trace (index in the document's traces) and which of its points, i to j."""
 
 
 def walk_runs(doc: Document, params: NetworkParams) -> tuple[list[_Run], np.ndarray]:
     """Straight runs of every hallway walk, and the points that fall in no run."""
     runs: list[_Run] = []
     loose: list[np.ndarray] = []
-    for t in doc.traces:
+    for ti, t in enumerate(doc.traces):
         if t.kind != "hallway" or len(t.points) < 2:
             continue
         raw = np.asarray(t.points, dtype=np.float64)
@@ -219,7 +239,7 @@ def walk_runs(doc: Document, params: NetworkParams) -> tuple[list[_Run], np.ndar
             pts = raw[i : j + 1]
             phi, c = _principal(pts)
             s = (pts - c) @ direction(phi)
-            runs.append(_Run(phi, c, float(s.min()), float(s.max()), pts))
+            runs.append(_Run(phi, c, float(s.min()), float(s.max()), pts, (ti, i, j)))
             used[i : j + 1] = True
         if (~used).any():
             loose.append(raw[~used])
@@ -305,12 +325,47 @@ def _merge_duplicates(segments: list[Segment], params: NetworkParams) -> list[Se
                 phi, c = _principal(pts)
                 s = (pts - c) @ direction(phi)
                 segments[i] = Segment(a.id, phi, c, float(s.min()), float(s.max()), pts)
+                segments[i].runs = a.runs + b.runs
                 del segments[j]
                 merged = True
                 break
             if merged:
                 break
     return segments
+
+
+def _merge_bundles(segments: list[Segment], params: NetworkParams, width: float) -> list[Segment]:
+    """Parallel segments a few metres apart along most of their length become one
+    hallway with an offset bundle (``NetworkParams.bundle_widths``); the longer one is
+    the hallway. Pairs are taken longest first, so the result does not depend on the
+    order of the walks."""
+    limit = params.bundle_widths * width
+    if limit <= params.merge_offset_m or len(segments) < 2:
+        return segments
+    order = sorted(range(len(segments)), key=lambda i: (-segments[i].length, i))
+    gone: set[int] = set()
+    for i in order:
+        if i in gone:
+            continue
+        a = segments[i]
+        for j in order:
+            if j == i or j in gone or segments[j].length > a.length:
+                continue
+            b = segments[j]
+            if abs(float(angle_diff_pi(a.phi, b.phi))) > np.radians(params.merge_angle_deg):
+                continue
+            if abs(float(a.offset(b.centre[None])[0])) > limit:
+                continue
+            sb = a.station(np.array([b.point(b.s0), b.point(b.s1)]))
+            overlap = min(a.s1, sb.max()) - max(a.s0, sb.min())
+            if overlap < params.bundle_overlap * b.length:
+                continue
+            a.bundles += [b.points, *b.bundles]
+            a.runs += b.runs
+            st = a.station(b.points)
+            a.s0, a.s1 = min(a.s0, float(st.min())), max(a.s1, float(st.max()))
+            gone.add(j)
+    return [s for k, s in enumerate(segments) if k not in gone]
 
 
 def find_junctions(
@@ -360,8 +415,11 @@ def build_network(doc: Document, params: NetworkParams | None = None) -> Hallway
     raw = []
     for g in groups:
         phi, c, s0, s1, pts = _segment_from([runs[k] for k in g])
-        raw.append(Segment("", phi, c, s0, s1, pts))
+        raw.append(Segment("", phi, c, s0, s1, pts, runs=[runs[k].walk for k in g]))
     raw = _merge_duplicates(raw, params)
+    hallway_traces = [t for t in doc.traces if t.kind == "hallway"]
+    width = estimate_hallway_width(hallway_traces, best_estimates(doc))
+    raw = _merge_bundles(raw, params, width)
     short = [s for s in raw if s.length < params.min_segment_m]
     raw = [s for s in raw if s.length >= params.min_segment_m]
     if short:
@@ -370,9 +428,22 @@ def build_network(doc: Document, params: NetworkParams | None = None) -> Hallway
     raw.sort(key=lambda s: (round(float(s.centre[0])), round(float(s.centre[1])), s.phi))
     for k, s in enumerate(raw, start=1):
         s.id = f"S{k}"
-    hallway_traces = [t for t in doc.traces if t.kind == "hallway"]
-    width = estimate_hallway_width(hallway_traces, best_estimates(doc))
     return _with_nodes(raw, find_junctions(raw, params), loose, width, params)
+
+
+def _chain(s: Segment, pts: np.ndarray, spacing: float, nodes: list[np.ndarray]) -> list[int]:
+    """Nodes along a bundle of ``s`` at the bundle's own walked offset (appended to
+    ``nodes``); returns their ids in the order of their station."""
+    st_pts, off_pts = s.station(pts), s.offset(pts)
+    lo, hi = float(st_pts.min()), float(st_pts.max())
+    count = max(1, int(np.ceil((hi - lo) / spacing)))
+    chain = []
+    for st in np.linspace(lo, hi, count + 1):
+        near = np.abs(st_pts - st) <= 0.5 * spacing
+        off = float(np.median(off_pts[near] if near.any() else off_pts))
+        nodes.append(s.point(float(st)) + off * normal(s.phi))
+        chain.append(len(nodes) - 1)
+    return chain
 
 
 def _with_nodes(
@@ -425,6 +496,11 @@ def _with_nodes(
         s.stations = [st for st, _ in entries]
         s.nodes = [n for _, n in entries]
         edges += list(zip(s.nodes[:-1], s.nodes[1:], strict=True))
+        s.chains = []
+        for pts in s.bundles:
+            chain = _chain(s, pts, spacing, nodes)
+            s.chains.append(chain)
+            edges += list(zip(chain[:-1], chain[1:], strict=True))
     node_array = np.array(nodes, dtype=np.float64).reshape(-1, 2)
     edge_array = np.array(sorted({(min(a, b), max(a, b)) for a, b in edges if a != b}), dtype=int)
     return HallwayNetwork(segments, junctions, node_array, edge_array.reshape(-1, 2), loose, width)

@@ -24,7 +24,7 @@ from floored.adjust.constraints import Angle, Constraint, RoomShape
 from floored.adjust.deformation import bind_nearest, stack, warp_points
 from floored.adjust.network import HallwayNetwork
 from floored.adjust.solver import HallwayFit, LandmarkEvidence, Solution
-from floored.geometry import exterior_ring, polygon_parts, ring_polygon, union
+from floored.geometry import exterior_ring, polygon_parts, ring_polygon, room_polygon, union
 from floored.mapping.uncorrected import SIMPLIFY, best_estimates, room_walks
 from floored.model import Corner, Document, FloorMap, Hallway, LandmarkEstimate, Room, Wall
 from floored.structure.lines import angle_diff_pi
@@ -38,6 +38,17 @@ SPILL_RADIUS_M = 0.3
 """... and are kept as this much area around the steps (covered, not widened)."""
 DEAD_END_M = 0.3
 """A walk turns back this short of a dead end's wall."""
+WALK_MARGIN_M = 0.3
+"""A walk's run along a straight hallway whose median step lies outside the hallway is
+moved across it, just far enough to bring that median this far inside its wall (see
+:func:`walk_shifts`)."""
+DOOR_SNAP_M = 3.0
+"""A door whose estimate lies this deep or less inside the plan's hallway area is moved,
+across its wall towards its room, to the hallway's edge (see :func:`door_on_edge`)."""
+DOOR_SNAP_STEP_M = 0.05
+"""... found to this step ..."""
+DOOR_RAY_DEG = 60.0
+"""... in a direction at most this far from the way into its room."""
 
 
 def landmark_evidence(doc: Document) -> dict[str, LandmarkEvidence]:
@@ -53,8 +64,54 @@ def warp_free_points(sol: Solution, net: HallwayNetwork, points: np.ndarray) -> 
     return warp_points(b, points, net.nodes, sol.rotation, sol.translation)[0]
 
 
+def walk_shifts(
+    doc: Document, net: HallwayNetwork, sol: Solution
+) -> dict[str, list[tuple[int, float, float]]]:
+    """How each walk is moved across the straight hallways it walks, after the warp.
+
+    The warp moves the floor smoothly, so walks that the input placed a few metres
+    beside the others (a walk matched to the map with an error) stay beside the hallway
+    they walked. Each run of a walk along a hallway held straight is therefore moved
+    across it by the least that brings its median step ``WALK_MARGIN_M`` inside the
+    hallway's walls: a per-walk correction, as pose-graph SLAM makes per pose. Keys per
+    trace id: (point index, dx, dy) at each run's first and last point (zero for runs
+    that stay); between them and beyond, the shift is interpolated in point index
+    (:func:`shifted`), so the walk stays one line."""
+    warped: dict[int, np.ndarray] = {}
+    keys: dict[int, list[tuple[int, float, float]]] = {}
+    moved_any: set[int] = set()
+    for seg in net.segments:
+        h = sol.hallways.get(seg.id)
+        for ti, i, j in seg.runs:
+            if ti not in warped:
+                warped[ti] = warp_free_points(sol, net, doc.traces[ti].points)
+            d = np.zeros(2)
+            if h is not None:
+                off = float(np.median((warped[ti][i : j + 1] - h.origin()) @ h.normal()))
+                room = max(0.5 * h.width - WALK_MARGIN_M, 0.0)
+                if abs(off) > room:
+                    d = -(off - np.sign(off) * room) * h.normal()
+                    moved_any.add(ti)
+            keys.setdefault(ti, []).extend(
+                [(i, float(d[0]), float(d[1])), (j, float(d[0]), float(d[1]))]
+            )
+    return {doc.traces[ti].id: sorted(keys[ti]) for ti in sorted(moved_any)}
+
+
+def shifted(points: np.ndarray, keys: list[tuple[int, float, float]] | None) -> np.ndarray:
+    """``points`` moved by a walk's shift keys (see :func:`walk_shifts`)."""
+    if not keys:
+        return points
+    k = np.asarray(keys, dtype=np.float64).reshape(-1, 3)
+    idx = np.arange(len(points), dtype=np.float64)
+    return points + np.column_stack(
+        [np.interp(idx, k[:, 0], k[:, 1]), np.interp(idx, k[:, 0], k[:, 2])]
+    )
+
+
 def plan_traces(doc: Document, plan: FloorMap) -> list[np.ndarray]:
-    """The document's traces in the plan's frame (warped by its adjustment, if any)."""
+    """The document's traces in the plan's frame (warped by its adjustment, and each walk
+    moved onto the hallways it walks, if any)."""
     adj = plan.extra.get("adjustment") if plan is not None else None
     traces = [np.asarray(t.points, dtype=np.float64) for t in doc.traces]
     if not isinstance(adj, dict) or not adj.get("nodes"):
@@ -66,9 +123,15 @@ def plan_traces(doc: Document, plan: FloorMap) -> list[np.ndarray]:
         return traces
     allpts = np.vstack(traces) if traces else np.zeros((0, 2))
     moved = warp_points(bind_nearest(nodes, allpts), allpts, nodes, rot, tr)[0]
+    walks = adj.get("walk_shifts")
+    walks = walks if isinstance(walks, dict) else {}
     out, k = [], 0
-    for t in traces:
-        out.append(moved[k : k + len(t)])
+    for t, trace in zip(traces, doc.traces, strict=True):
+        keys = walks.get(trace.id)
+        try:
+            out.append(shifted(moved[k : k + len(t)], keys if isinstance(keys, list) else None))
+        except (TypeError, ValueError):  # a hand-edited key list: the warp alone
+            out.append(moved[k : k + len(t)])
         k += len(t)
     return out
 
@@ -100,13 +163,14 @@ def _landmarks(doc: Document, net: HallwayNetwork, sol: Solution) -> list[Landma
 def _extent(net: HallwayNetwork, sol: Solution, h: HallwayFit) -> tuple[float, float]:
     """Where a straight hallway starts and ends along its solved centreline."""
     seg = net.segment(h.segment)
-    moved = net.nodes[seg.nodes] + sol.translation[seg.nodes]
+    ids = seg.nodes + [n for chain in seg.chains for n in chain]  # bundles reach too
+    moved = net.nodes[ids] + sol.translation[ids]
     s = (moved - h.origin()) @ h.direction()
 
     def reach(k: int) -> float:
         """How far past its end node a hallway goes: to the far wall of the hallway it
         meets there, or just past the last step at a dead end."""
-        others = [o for o in net.segments_at(seg.nodes[k]) if o != seg.id]
+        others = [o for o in net.segments_at(ids[k]) if o != seg.id]
         widths = [sol.hallways[o].width for o in others if o in sol.hallways]
         return 0.5 * max(widths) if widths else (0.5 * h.width if others else DEAD_END_M)
 
@@ -123,7 +187,10 @@ def _rectangle(h: HallwayFit, s0: float, s1: float) -> np.ndarray:
 
 
 def _hallways(
-    doc: Document, net: HallwayNetwork, sol: Solution
+    doc: Document,
+    net: HallwayNetwork,
+    sol: Solution,
+    walks: dict[str, list[tuple[int, float, float]]],
 ) -> tuple[list[Hallway], list[Wall]]:
     hallways, walls = [], []
     rects = []
@@ -161,14 +228,19 @@ def _hallways(
                 width=float(h.width),
             )
         )
-    hallways += _walked_rest(doc, net, sol, union(rects))
+    hallways += _walked_rest(doc, net, sol, union(rects), walks)
     return hallways, walls
 
 
 def _walked_rest(
-    doc: Document, net: HallwayNetwork, sol: Solution, covered: shapely.Geometry
+    doc: Document,
+    net: HallwayNetwork,
+    sol: Solution,
+    covered: shapely.Geometry,
+    walks: dict[str, list[tuple[int, float, float]]],
 ) -> list[Hallway]:
-    """Walked hallway area outside every straight hallway, kept as walked (warped)."""
+    """Walked hallway area outside every straight hallway, kept as walked (warped, and
+    moved by ``walks``)."""
     pieces = []
     half = 0.5 * net.width
     prepared = covered.buffer(0.05) if not covered.is_empty else covered
@@ -177,7 +249,7 @@ def _walked_rest(
     for t in doc.traces:
         if t.kind != "hallway" or len(t.points) < 2:
             continue
-        p = warp_free_points(sol, net, t.points)
+        p = shifted(warp_free_points(sol, net, t.points), walks.get(t.id))
         out = (
             ~shapely.contains_xy(prepared, p[:, 0], p[:, 1])
             if not prepared.is_empty
@@ -245,6 +317,78 @@ def _corners(constraints: list[Constraint], sol: Solution) -> list[Corner]:
     return out
 
 
+def door_on_edge(
+    door_xy: np.ndarray, room_way: np.ndarray, hallways: shapely.Geometry
+) -> np.ndarray:
+    """Where a room's door may go: a door is in the wall between its room and a hallway,
+    so a door estimate that the hallway area covers (a door placed across its wall, or a
+    hallway drawn a little wide) moves to the nearest edge of that area on its room's
+    side (within ``DOOR_RAY_DEG`` of ``room_way``, the way from the door into its room);
+    at most ``DOOR_SNAP_M``, else it stays. The door's own orientation is not used: a
+    door whose wall orientation is off is just the door that no wall holds. Without
+    this the room arrangement trims the room's door side off with the hallway area and
+    the room is left with no way in. :func:`_rooms` takes it only where it leaves the
+    room more of its area (a door at an inside corner, covered by the other hallway's
+    area, says little of which way its room lies)."""
+    if hallways.is_empty or not shapely.contains_xy(hallways, *door_xy):
+        return door_xy
+    way = float(np.arctan2(room_way[1], room_way[0]))
+    rays = way + np.radians(np.arange(-DOOR_RAY_DEG, DOOR_RAY_DEG + 1e-9, 5.0))
+    u = np.column_stack([np.cos(rays), np.sin(rays)])  # (r, 2)
+    steps = np.arange(1, int(DOOR_SNAP_M / DOOR_SNAP_STEP_M) + 1) * DOOR_SNAP_STEP_M
+    pts = door_xy + steps[None, :, None] * u[:, None, :]  # (r, s, 2)
+    inside = shapely.contains_xy(hallways, pts[..., 0], pts[..., 1])
+    exits = np.where((~inside).any(axis=1), np.argmax(~inside, axis=1), len(steps))
+    # The shortest way out; of equal ones, the ray nearest the room's way.
+    best = min(range(len(rays)), key=lambda r: (exits[r], abs(rays[r] - way)))
+    return pts[best, exits[best]] if exits[best] < len(steps) else door_xy
+
+
+def _rotated(v: np.ndarray, angle: float) -> np.ndarray:
+    c, s = np.cos(angle), np.sin(angle)
+    return np.array([c * v[0] - s * v[1], s * v[0] + c * v[1]])
+
+
+def _kept_area(room: Room | None, hallways: shapely.Geometry) -> float:
+    """The area of a placed room outside the hallways (what the arrangement leaves it)."""
+    if room is None:
+        return -1.0
+    poly = room_polygon(room)
+    return float(poly.area - (poly.intersection(hallways).area if not hallways.is_empty else 0))
+
+
+def _placed(
+    room_id: str,
+    c: RoomShape | None,
+    pts: np.ndarray,
+    door: LandmarkEstimate,
+    turn: float,
+    door_xy: np.ndarray,
+    hallways: shapely.Geometry,
+) -> Room | None:
+    """A room at a door place: its accepted shape ``c``, or else its walk ``pts`` as
+    walked, turned with its door's wall by ``turn``."""
+    if c is not None:
+        fit = ShapeFit(c.shape, np.asarray(c.ring), 0.0, 0.0, c.center, c.radius, c.angle_deg)
+        return place_room(
+            room_id,
+            c.door,
+            fit,
+            np.asarray(c.door_point),
+            door_xy,
+            turn,
+            door.phi,
+            hallways,
+            Polygon(),
+            c.inset,
+        ).room
+    ca, sa = np.cos(turn), np.sin(turn)
+    rel = pts - pts[0]
+    moved = np.column_stack([ca * rel[:, 0] - sa * rel[:, 1], sa * rel[:, 0] + ca * rel[:, 1]])
+    parts = polygon_parts(ring_polygon(moved + door_xy).simplify(SIMPLIFY))
+    return Room(room_id, exterior_ring(parts[0]), "polygon", door.id) if parts else None
+
+
 def _rooms(
     doc: Document,
     net: HallwayNetwork,
@@ -252,12 +396,15 @@ def _rooms(
     landmarks: list[LandmarkEstimate],
     constraints: list[Constraint],
     hallways: shapely.Geometry,
-) -> list[Room]:
-    """Every room with a walk: its accepted shape, or its walked outline, at its door."""
+) -> tuple[list[Room], dict[str, np.ndarray]]:
+    """Every room with a walk: its accepted shape, or its walked outline, at its door;
+    and the doors moved onto the hallways' edge (:func:`door_on_edge`)."""
     est = {e.id: e for e in landmarks}
     shapes = {c.room: c for c in constraints if isinstance(c, RoomShape)}
     walks = room_walks(doc)
     rooms = []
+    moved_doors: dict[str, np.ndarray] = {}
+    shapely.prepare(hallways)
     for room_id in sorted(walks):
         t = walks[room_id]
         door = est.get(t.door or "")
@@ -265,32 +412,24 @@ def _rooms(
             continue
         raw_phi = doc.landmark(door.id).samples.best()[2]
         turn = float(angle_diff_pi(door.phi, raw_phi))
-        door_xy = np.array([door.x, door.y])
         c = shapes.get(room_id)
-        if c is not None:
-            fit = ShapeFit(c.shape, np.asarray(c.ring), 0.0, 0.0, c.center, c.radius, c.angle_deg)
-            placed = place_room(
-                room_id,
-                c.door,
-                fit,
-                np.asarray(c.door_point),
-                door_xy,
-                turn,
-                door.phi,
-                hallways,
-                Polygon(),
-                c.inset,
-            )
-            rooms.append(placed.room)
-            continue
         pts = np.asarray(t.points, dtype=np.float64)
-        ca, sa = np.cos(turn), np.sin(turn)
-        rel = pts - pts[0]
-        moved = np.column_stack([ca * rel[:, 0] - sa * rel[:, 1], sa * rel[:, 0] + ca * rel[:, 1]])
-        parts = polygon_parts(ring_polygon(moved + door_xy).simplify(SIMPLIFY))
-        if parts:
-            rooms.append(Room(room_id, exterior_ring(parts[0]), "polygon", door.id))
-    return rooms
+
+        if c is not None:
+            way = np.asarray(c.ring, dtype=np.float64).mean(axis=0) - np.asarray(c.door_point)
+        else:
+            way = pts.mean(axis=0) - pts[0]
+        here = np.array([door.x, door.y])
+        room = _placed(room_id, c, pts, door, turn, here, hallways)
+        edge = door_on_edge(here, _rotated(way, turn), hallways)
+        if edge is not here:
+            at_edge = _placed(room_id, c, pts, door, turn, edge, hallways)
+            if _kept_area(at_edge, hallways) >= _kept_area(room, hallways):
+                room = at_edge
+                moved_doors[door.id] = edge
+        if room is not None:
+            rooms.append(room)
+    return rooms, moved_doors
 
 
 def build_plan(
@@ -303,7 +442,8 @@ def build_plan(
     from floored.structure.room_set import arrange_rooms
 
     landmarks = _landmarks(doc, net, sol)
-    hallways, walls = _hallways(doc, net, sol)
+    walks = walk_shifts(doc, net, sol)
+    hallways, walls = _hallways(doc, net, sol, walks)
     held = {lid for w in walls for lid in w.landmarks}
     for e in landmarks:  # a landmark on no solved wall keeps a wall of its own
         if e.id in held:
@@ -315,7 +455,10 @@ def build_plan(
             Wall(f"W{e.id}", (float(a[0]), float(a[1])), (float(b[0]), float(b[1])), [e.id])
         )
     hall_area = union(ring_polygon(h.polygon, h.holes) for h in hallways)
-    rooms = _rooms(doc, net, sol, landmarks, constraints, hall_area)
+    rooms, moved_doors = _rooms(doc, net, sol, landmarks, constraints, hall_area)
+    for e in landmarks:
+        if e.id in moved_doors:
+            e.x, e.y = float(moved_doors[e.id][0]), float(moved_doors[e.id][1])
     doors = {e.id: (e.x, e.y) for e in landmarks}
     arranged = arrange_rooms(rooms, hall_area, doors=doors)
     plan = FloorMap(
@@ -331,6 +474,10 @@ def build_plan(
                 "nodes": np.round(net.nodes, 4).tolist(),
                 "rotation": np.round(sol.rotation, 8).tolist(),
                 "translation": np.round(sol.translation, 4).tolist(),
+                "walk_shifts": {
+                    tid: [[int(k), round(dx, 4), round(dy, 4)] for k, dx, dy in keys]
+                    for tid, keys in walks.items()
+                },
             },
         },
     )

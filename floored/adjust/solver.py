@@ -128,6 +128,10 @@ class Solution:
     cost: float = 0.0
     ignored: list[str] = field(default_factory=list)
 
+    def walls_held(self) -> set[str]:
+        """Ids of the landmarks held on a solved wall's line."""
+        return {lid for lid, key in self.wall_of.items() if key in self.walls}
+
 
 def _wrap(a: np.ndarray) -> np.ndarray:
     return angle_diff_pi(a, 0.0)
@@ -298,12 +302,17 @@ def solve(
     hn_node, hn_h = [], []
     shared = np.bincount(
         np.concatenate(
-            [np.asarray(s.nodes, dtype=int) for s in net.segments] or [np.zeros(0, int)]
+            [
+                np.asarray(s.nodes + [n for ch in s.chains for n in ch], dtype=int)
+                for s in net.segments
+            ]
+            or [np.zeros(0, int)]
         ),
         minlength=n_nodes,
     )
-    for c in hallways:
-        for node in segs[c.segment].nodes:
+    for c in hallways:  # its nodes, and those of walks placed beside it (its bundles)
+        seg = segs[c.segment]
+        for node in seg.nodes + [n for ch in seg.chains for n in ch]:
             hn_node.append(node)
             hn_h.append(h_index[c.segment])
     hn_node_a = np.asarray(hn_node, dtype=int)

@@ -1,0 +1,129 @@
+"""Walks placed beside their hallway are moved onto it, and a door estimate inside a
+hallway still opens its room onto it."""
+
+from __future__ import annotations
+
+import numpy as np
+import shapely
+from adjust_floors import walked_floor
+from golden_floors import room_walk
+
+from floored.adjust.network import build_network
+from floored.adjust.plan import door_on_edge, plan_traces
+from floored.builtin_cues.corners import RightAngleCorners
+from floored.builtin_cues.rooms import RoomShapes
+from floored.builtin_cues.walls import CollinearWalls
+from floored.checks import check_plan
+from floored.geometry import map_hallway_area
+from floored.io.native import parse_document
+from floored.mapping import build_uncorrected_map
+from floored.pipeline import optimize
+from floored.registry import Registry
+
+
+def _registry(*cues):
+    reg = Registry()
+    for c in cues:
+        assert reg.add(c, "test").loaded
+    return reg
+
+
+def _beside(offset: float, seed: int = 0) -> dict:
+    """A 60 m corridor along y = 0 walked down its middle, and walked again by a walk
+    that the input placed ``offset`` metres to its side."""
+    data = walked_floor([((0, 0), (60, 0))], seed=seed)
+    rng = np.random.default_rng(seed + 1)
+    s = np.arange(2.0, 58.0, 0.7)
+    pts = np.column_stack([s, offset + rng.normal(0, 0.05, len(s))])
+    data["traces"].append({"id": "T9", "kind": "hallway", "points": pts.tolist()})
+    return data
+
+
+def test_a_walk_placed_beside_its_corridor_is_moved_onto_it():
+    doc = parse_document(_beside(3.0))
+    before = map_hallway_area(build_uncorrected_map(doc))
+    assert before.bounds[3] - before.bounds[1] > 4.0  # the input draws two bands
+    optimize(doc, _registry(CollinearWalls, RightAngleCorners))
+    area = map_hallway_area(doc.map)
+    _, y0, _, y1 = area.bounds
+    assert y1 - y0 < 3.0, "one corridor, not two side by side"
+    walk = plan_traces(doc, doc.map)[[t.id for t in doc.traces].index("T9")]
+    assert np.abs(np.median(walk[:, 1])) < 1.25  # inside the corridor's walls
+    assert check_plan(doc, doc.map).trace_coverage > 0.99
+    assert [h.id for h in doc.map.hallways if not h.straight] == []
+
+
+def test_a_walk_of_the_hallway_but_outside_its_walls_is_moved_inside():
+    # Within the 2 m that makes it a run of the same hallway, but 1.9 m off its middle,
+    # where the walls (held by the landmarks) are 1.25 m off it.
+    doc = parse_document(_beside(1.9))
+    optimize(doc, _registry(CollinearWalls, RightAngleCorners))
+    walk = plan_traces(doc, doc.map)[[t.id for t in doc.traces].index("T9")]
+    assert np.abs(np.median(walk[:, 1])) < 1.0
+    rest = [h for h in doc.map.hallways if not h.straight]
+    assert sum(shapely.Polygon(h.polygon).area for h in rest) < 1.0, "no band beside it"
+    assert check_plan(doc, doc.map).trace_coverage > 0.99
+
+
+def test_parallel_walks_a_few_metres_apart_are_one_hallway_with_a_bundle():
+    data = walked_floor([((0, 0), (60, 0))], landmarks=False)
+    s = np.arange(0.0, 50.0, 0.7)
+    data["traces"].append(
+        {"id": "T9", "kind": "hallway", "points": np.column_stack([s, s * 0 + 3.2]).tolist()}
+    )
+    net = build_network(parse_document(data))
+    assert len(net.segments) == 1
+    (seg,) = net.segments
+    assert len(seg.bundles) == 1 and len(seg.chains) == 1
+    assert all(abs(net.nodes[n][1] - 3.2) < 0.2 for n in seg.chains[0])
+    # Farther apart than the hallway widths allow: two hallways.
+    data["traces"][-1]["points"] = np.column_stack([s, s * 0 + 12.0]).tolist()
+    assert len(build_network(parse_document(data)).segments) == 2
+
+
+def test_a_door_inside_a_hallway_moves_across_its_wall_to_the_edge_on_its_rooms_side():
+    hall = shapely.box(0, -1.25, 20, 1.25)
+    moved = door_on_edge(np.array([10.0, 0.8]), np.array([1.0, 4.0]), hall)
+    assert abs(moved[0] - 10.0) < 0.2 and 1.25 <= moved[1] <= 1.31
+    moved = door_on_edge(np.array([10.0, 0.8]), np.array([0.5, -4.0]), hall)
+    assert -1.31 <= moved[1] <= -1.25
+    outside = np.array([10.0, 1.6])
+    assert door_on_edge(outside, np.array([0.0, 4.0]), hall) is outside
+    # Deeper than DOOR_SNAP_M: it stays.
+    deep = np.array([10.0, 0.0])
+    assert door_on_edge(deep, np.array([0.0, 1.0]), shapely.box(0, -5, 20, 5)) is deep
+
+
+def test_a_room_whose_door_estimate_lies_inside_the_hallway_stays_reachable():
+    data = walked_floor([((0, 0), (40, 0))])
+    n = 60
+    rng = np.random.default_rng(3)
+    # The door of a 6 x 4 m room on the corridor's north wall (y = 1.25), mapped 0.9 m
+    # inside the corridor with its wall's orientation a quarter turn off, so that no
+    # wall holds it; its room walk starts at the door.
+    data["landmarks"].append(
+        {
+            "id": "D1",
+            "kind": "door",
+            "room": "R1",
+            "samples": {
+                "x": (20.0 + rng.normal(0, 0.1, n)).tolist(),
+                "y": (0.35 + rng.normal(0, 0.1, n)).tolist(),
+                "phi": [np.pi / 2] * n,
+                "wl": [1.0] * n,
+                "wr": [1.0] * n,
+                "weight": [1.0] * n,
+            },
+        }
+    )
+    ring = np.array([[20.0, 1.25], [23.0, 1.25], [23.0, 5.25], [17.0, 5.25], [17.0, 1.25]])
+    walk = room_walk(ring - np.array([0.0, 0.9]), seed=4)
+    data["traces"].append(
+        {"id": "TR1", "kind": "room", "room": "R1", "door": "D1", "points": walk.tolist()}
+    )
+    data["truth"]["rooms"] = [{"id": "R1", "polygon": ring[[4, 1, 2, 3]].tolist()}]
+    doc = parse_document(data)
+    optimize(doc, _registry(CollinearWalls, RightAngleCorners, RoomShapes))
+    checks = check_plan(doc, doc.map)
+    assert checks.unreachable_rooms == 0, [p.message for p in checks.problems]
+    assert [r.id for r in doc.map.rooms] == ["R1"]
