@@ -17,8 +17,9 @@ divided by its standard deviation (the ``SIGMA`` table) so they are comparable:
   a hallway's wall is its side line, at half its width from the centreline;
 - two hallways at their accepted angle.
 
-``scipy.optimize.least_squares`` (trust region reflective) with a sparse Jacobian
-pattern, finite differences grouped by that pattern, and the soft-L1 loss so that one
+``scipy.optimize.least_squares`` (trust region reflective) with an analytic sparse
+Jacobian (a test checks it against central differences; finite differences grouped by
+the sparsity pattern took two thirds of the solve) and the soft-L1 loss so that one
 wrong constraint cannot drag the floor. The constraints are taken sorted by key and the
 solve always starts from the input, so the plan is a function of the accepted *set*.
 """
@@ -137,39 +138,6 @@ def _wrap(a: np.ndarray) -> np.ndarray:
     return angle_diff_pi(a, 0.0)
 
 
-class _Pattern:
-    """Rows of the Jacobian's sparsity pattern, collected as residuals are declared."""
-
-    def __init__(self) -> None:
-        self.rows: list[np.ndarray] = []
-        self.cols: list[np.ndarray] = []
-        self.n = 0
-
-    def add(self, cols: np.ndarray) -> None:
-        """Declare residual rows; ``cols`` is (rows, k) of the variables each uses."""
-        cols = np.asarray(cols, dtype=int)
-        if cols.size == 0:
-            return
-        cols = cols.reshape(len(cols), -1)
-        r = np.repeat(np.arange(self.n, self.n + len(cols)), cols.shape[1])
-        self.rows.append(r)
-        self.cols.append(cols.ravel())
-        self.n += len(cols)
-
-    def matrix(self, n_vars: int, remap: np.ndarray | None = None) -> sparse.csr_matrix:
-        """The pattern; ``remap`` sends each variable to the one it is tied to."""
-        if not self.rows:
-            return sparse.csr_matrix((0, n_vars))
-        r = np.concatenate(self.rows)
-        c = np.concatenate(self.cols)
-        if remap is not None:
-            c = remap[c]
-        m = sparse.coo_matrix((np.ones(len(r)), (r, c)), shape=(self.n, n_vars))
-        m.sum_duplicates()
-        m.data[:] = 1.0
-        return m.tocsr()
-
-
 def _tie_orientations(
     angles: list[Angle], h_index: dict[str, int], theta0: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, list[Angle]]:
@@ -284,20 +252,12 @@ def solve(
     def tx_col(i: np.ndarray) -> np.ndarray:
         return T0 + 2 * np.asarray(i)
 
-    pat = _Pattern()
     # ARAP edges.
     ei, ej = net.edges[:, 0], net.edges[:, 1]
     e_len = np.hypot(*(g[ej] - g[ei]).T)
     e_sd = SIGMA["arap_m"] + ARAP_PER_M * e_len
-    for p, q in ((ei, ej), (ej, ei)):
-        cols = np.column_stack([a_col(p), tx_col(p), tx_col(p) + 1, tx_col(q), tx_col(q) + 1])
-        pat.add(cols)  # x residual
-        pat.add(cols)  # y residual
     # Gauge.
     allnodes = np.arange(n_nodes)
-    pat.add(np.column_stack([tx_col(allnodes)]))
-    pat.add(np.column_stack([tx_col(allnodes) + 1]))
-    pat.add(np.column_stack([a_col(allnodes)]))
     # Hallway nodes on their centrelines; node turns.
     hn_node, hn_h = [], []
     shared = np.bincount(
@@ -317,15 +277,8 @@ def solve(
             hn_h.append(h_index[c.segment])
     hn_node_a = np.asarray(hn_node, dtype=int)
     hn_h_a = np.asarray(hn_h, dtype=int)
-    hcol = H0 + 4 * hn_h_a
-    pat.add(np.column_stack([tx_col(hn_node_a), tx_col(hn_node_a) + 1, hcol, hcol + 1, hcol + 3]))
     turn_mask = shared[hn_node_a] == 1 if len(hn_node_a) else np.zeros(0, bool)
     tn_node, tn_h = hn_node_a[turn_mask], hn_h_a[turn_mask]
-    pat.add(np.column_stack([a_col(tn_node), H0 + 4 * tn_h]))
-    pat.add(np.column_stack([H0 + 4 * hn_h_a]))  # hallway turn gauge, per node
-    h_all = np.arange(len(hallways))
-    pat.add(np.column_stack([H0 + 4 * h_all + 2]))  # width prior
-    pat.add(np.column_stack([H0 + 4 * h_all + 3]))  # walk bias prior
     theta0 = np.array([segs[c.segment].phi for c in hallways])
     centre = np.array([segs[c.segment].centre for c in hallways]).reshape(-1, 2)
     w0 = np.array([c.width for c in hallways])
@@ -347,25 +300,6 @@ def solve(
     wl_side_a = np.asarray(wl_side, dtype=float)
     wl_theta_a = np.asarray(wl_theta, dtype=float)
     on_h = wl_h_a >= 0
-    K = wl_bind.nodes.shape[1]
-    bind_cols = (
-        np.column_stack(
-            [a_col(wl_bind.nodes)] + [tx_col(wl_bind.nodes)] + [tx_col(wl_bind.nodes) + 1]
-        )
-        if len(wl_ids)
-        else np.zeros((0, 3 * K), dtype=int)
-    )
-    line_cols = (
-        np.where(
-            on_h[:, None],
-            (H0 + 4 * np.maximum(wl_h_a, 0))[:, None] + np.array([0, 1, 2]),
-            (F0 + 2 * np.maximum(wl_f_a, 0))[:, None] + np.array([0, 1, 1]),
-        )
-        if len(wl_ids)
-        else np.zeros((0, 3), dtype=int)
-    )
-    pat.add(np.column_stack([bind_cols, line_cols]))  # across
-    pat.add(np.column_stack([a_col(wl_bind.nodes), line_cols[:, :1]]))  # orientation
     free_theta0 = np.array([w.phi for w in free])
     free_centre = np.array(
         [
@@ -380,9 +314,6 @@ def solve(
     ang_a = np.array([h_index[c.a] for c in loose], dtype=int)
     ang_b = np.array([h_index[c.b] for c in loose], dtype=int)
     ang_turn = np.radians([c.turn_deg for c in loose])
-    pat.add(np.column_stack([H0 + 4 * ang_a, H0 + 4 * ang_b]))
-    remap = np.arange(n_vars)
-    remap[H0 + 4 * np.arange(len(hallways))] = H0 + 4 * root
 
     def fun(x: np.ndarray) -> np.ndarray:
         a = x[A0:T0]
@@ -436,16 +367,126 @@ def solve(
         out.append(_wrap(dth - ang_turn) / SIGMA["angle_rad"])
         return np.concatenate(out)
 
+    th_col = H0 + 4 * root  # the column each hallway's (tied) orientation lives in
+
+    def jac(x: np.ndarray) -> sparse.csr_matrix:
+        """The Jacobian of ``fun``, analytic, in the order of its residuals (a finite
+        difference Jacobian cost about two thirds of the solve)."""
+        a = x[A0:T0]
+        t = x[T0:H0].reshape(-1, 2)
+        hv = x[H0:F0].reshape(-1, 4).copy()
+        hv[:, 0] = hv[root, 0] + tie
+        fv = x[F0:].reshape(-1, 2)
+        rows: list[np.ndarray] = []
+        cols: list[np.ndarray] = []
+        vals: list[np.ndarray] = []
+        row = 0
+
+        def put(r: np.ndarray, c: np.ndarray, v: np.ndarray) -> None:
+            rows.append(np.broadcast_to(r, np.shape(v)).ravel())
+            cols.append(np.broadcast_to(c, np.shape(v)).ravel())
+            vals.append(np.asarray(v, dtype=np.float64).ravel())
+
+        n_e = len(ei)
+        for p, q in ((ei, ej), (ej, ei)):
+            d = g[q] - g[p]
+            c, s = np.cos(a[p]), np.sin(a[p])
+            rx, ry = row + np.arange(n_e), row + n_e + np.arange(n_e)
+            put(rx, a_col(p), (-s * d[:, 0] - c * d[:, 1]) / e_sd)
+            put(rx, tx_col(p), 1.0 / e_sd)
+            put(rx, tx_col(q), -1.0 / e_sd)
+            put(ry, a_col(p), (c * d[:, 0] - s * d[:, 1]) / e_sd)
+            put(ry, tx_col(p) + 1, 1.0 / e_sd)
+            put(ry, tx_col(q) + 1, -1.0 / e_sd)
+            row += 2 * n_e
+        r = row + np.arange(n_nodes)
+        put(r, tx_col(allnodes), np.full(n_nodes, 1.0 / SIGMA["gauge_m"]))
+        put(r + n_nodes, tx_col(allnodes) + 1, np.full(n_nodes, 1.0 / SIGMA["gauge_m"]))
+        put(r + 2 * n_nodes, a_col(allnodes), np.full(n_nodes, 1.0 / SIGMA["gauge_rad"]))
+        row += 3 * n_nodes
+        n_hn = len(hn_node_a)
+        if n_hn:
+            th = theta0[hn_h_a] + hv[hn_h_a, 0]
+            m = g[hn_node_a] + t[hn_node_a] - centre[hn_h_a]
+            sc = SIGMA["centreline_m"]
+            r = row + np.arange(n_hn)
+            put(r, tx_col(hn_node_a), -np.sin(th) / sc)
+            put(r, tx_col(hn_node_a) + 1, np.cos(th) / sc)
+            put(r, th_col[hn_h_a], (-np.cos(th) * m[:, 0] - np.sin(th) * m[:, 1]) / sc)
+            put(r, H0 + 4 * hn_h_a + 1, np.full(n_hn, -1.0 / sc))
+            put(r, H0 + 4 * hn_h_a + 3, np.full(n_hn, -1.0 / sc))
+        row += n_hn
+        r = row + np.arange(len(tn_node))
+        put(r, a_col(tn_node), np.full(len(tn_node), 1.0 / SIGMA["node_turn_rad"]))
+        put(r, th_col[tn_h], np.full(len(tn_node), -1.0 / SIGMA["node_turn_rad"]))
+        row += len(tn_node)
+        put(row + np.arange(n_hn), th_col[hn_h_a], np.full(n_hn, 1.0 / SIGMA["turn_gauge_rad"]))
+        row += n_hn
+        n_h = len(hallways)
+        put(row + np.arange(n_h), H0 + 4 * np.arange(n_h) + 2, 1.0 / w_sd)
+        row += n_h
+        put(
+            row + np.arange(n_h),
+            H0 + 4 * np.arange(n_h) + 3,
+            np.full(n_h, 1.0 / SIGMA["walk_bias_m"]),
+        )
+        row += n_h
+        n_l = len(wl_ids)
+        if n_l:
+            pw, _ = warp_points(wl_bind, wl_xy, g, a, t)
+            hk, fk = np.maximum(wl_h_a, 0), np.maximum(wl_f_a, 0)
+            th_w = np.where(
+                on_h,
+                theta0[hk] + hv[hk, 0] if len(hv) else 0.0,
+                free_theta0[fk] + fv[fk, 0] if len(fv) else 0.0,
+            )
+            c0 = np.where(
+                on_h[:, None], centre[hk] if len(hv) else 0.0, free_centre[fk] if len(fv) else 0.0
+            )
+            rel = pw - c0
+            nx, ny = -np.sin(th_w), np.cos(th_w)
+            sw, sr = SIGMA["wall_m"], SIGMA["wall_rad"]
+            k_nodes, k_w = wl_bind.nodes, wl_bind.weights  # (L, K)
+            ak = a[k_nodes]
+            dk = wl_xy[:, None, :] - g[k_nodes]
+            ca, sa = np.cos(ak), np.sin(ak)
+            dpx, dpy = -sa * dk[..., 0] - ca * dk[..., 1], ca * dk[..., 0] - sa * dk[..., 1]
+            r = (row + np.arange(n_l))[:, None]
+            put(r, a_col(k_nodes), k_w * (nx[:, None] * dpx + ny[:, None] * dpy) / sw)
+            put(r, tx_col(k_nodes), k_w * nx[:, None] / sw)
+            put(r, tx_col(k_nodes) + 1, k_w * ny[:, None] / sw)
+            r1 = row + np.arange(n_l)
+            theta_cols = np.where(on_h, th_col[hk] if len(hv) else 0, F0 + 2 * fk)
+            put(r1, theta_cols, (-np.cos(th_w) * rel[:, 0] - np.sin(th_w) * rel[:, 1]) / sw)
+            rho_cols = np.where(on_h, H0 + 4 * hk + 1, F0 + 2 * fk + 1)
+            put(r1, rho_cols, np.full(n_l, -1.0 / sw))
+            if on_h.any():
+                put(r1[on_h], H0 + 4 * hk[on_h] + 2, -0.5 * wl_side_a[on_h] / sw)
+            row += n_l
+            put((row + np.arange(n_l))[:, None], a_col(k_nodes), k_w / sr)
+            put(row + np.arange(n_l), theta_cols, np.full(n_l, -1.0 / sr))
+            row += n_l
+        n_a = len(ang_a)
+        if n_a:
+            r = row + np.arange(n_a)
+            put(r, th_col[ang_b], np.full(n_a, 1.0 / SIGMA["angle_rad"]))
+            put(r, th_col[ang_a], np.full(n_a, -1.0 / SIGMA["angle_rad"]))
+            row += n_a
+        m = sparse.coo_matrix(
+            (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+            shape=(row, n_vars),
+        )
+        return m.tocsr()  # duplicates (a node bound twice, a tied turn) are summed
+
     x0 = np.zeros(n_vars)
     if len(hallways):
         x0[H0 + 2 : F0 : 4] = w0
-    jac = pat.matrix(n_vars, remap)
     result = None
-    if n_vars and pat.n:
+    if n_vars and len(fun(x0)):
         result = least_squares(
             fun,
             x0,
-            jac_sparsity=jac,
+            jac=jac,
             method="trf",
             loss="soft_l1",
             f_scale=LOSS_SCALE,

@@ -9,6 +9,7 @@
 
 from __future__ import annotations
 
+import heapq
 import math
 from dataclasses import dataclass
 
@@ -123,16 +124,43 @@ def turning_point_polygon(points: np.ndarray, k: int, *, step: float = 0.25) -> 
     run straight along the walked walls.
     """
     p = resample_closed(points, step)
-    keep = list(range(len(p)))
-    while len(keep) > max(k, 3):
-        q = p[keep]
-        prev, nxt = np.roll(q, 1, axis=0), np.roll(q, -1, axis=0)
-        area = 0.5 * np.abs(
-            (prev[:, 0] - q[:, 0]) * (nxt[:, 1] - q[:, 1])
-            - (nxt[:, 0] - q[:, 0]) * (prev[:, 1] - q[:, 1])
-        )
-        del keep[int(np.argmin(area))]
-    return _refit_corners(p, keep)
+    return _refit_corners(p, visvalingam(p, max(k, 3)))
+
+
+def _triangle(p: np.ndarray, a: int, i: int, b: int) -> float:
+    """Area of the triangle of point ``i`` and its neighbours ``a`` and ``b``."""
+    return 0.5 * abs(
+        (p[a, 0] - p[i, 0]) * (p[b, 1] - p[i, 1]) - (p[b, 0] - p[i, 0]) * (p[a, 1] - p[i, 1])
+    )
+
+
+def visvalingam(p: np.ndarray, k: int) -> list[int]:
+    """Indices of the ``k`` points of a closed ring that Visvalingam-Whyatt thinning
+    keeps: the point whose triangle with its two neighbours is smallest goes first (ties:
+    the lowest index), its neighbours' triangles are then measured anew. A heap with
+    stale entries skipped and a linked ring make it n log n."""
+    n = len(p)
+    if n <= k:
+        return list(range(n))
+    prev = [(i - 1) % n for i in range(n)]
+    nxt = [(i + 1) % n for i in range(n)]
+    area = [_triangle(p, prev[i], i, nxt[i]) for i in range(n)]
+    heap = [(area[i], i) for i in range(n)]
+    heapq.heapify(heap)
+    alive = [True] * n
+    left = n
+    while left > k:
+        a, i = heapq.heappop(heap)
+        if not alive[i] or a != area[i]:
+            continue  # stale: this point's triangle has been measured anew since
+        alive[i] = False
+        left -= 1
+        before, after = prev[i], nxt[i]
+        nxt[before], prev[after] = after, before
+        for j in (before, after):
+            area[j] = _triangle(p, prev[j], j, nxt[j])
+            heapq.heappush(heap, (area[j], j))
+    return [i for i in range(n) if alive[i]]
 
 
 def _robust_line(seg: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
