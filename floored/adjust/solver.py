@@ -315,6 +315,21 @@ def solve(
     ang_b = np.array([h_index[c.b] for c in loose], dtype=int)
     ang_turn = np.radians([c.turn_deg for c in loose])
 
+    hk, fk = np.maximum(wl_h_a, 0), np.maximum(wl_f_a, 0)
+
+    def wall_frame(hv: np.ndarray, fv: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Each wall landmark's line: its orientation, and the point its offset is from
+        (its hallway's centre, or its free wall's)."""
+        th_w = np.where(
+            on_h,
+            theta0[hk] + hv[hk, 0] if len(hv) else 0.0,
+            free_theta0[fk] + fv[fk, 0] if len(fv) else 0.0,
+        )
+        c0 = np.where(
+            on_h[:, None], centre[hk] if len(hv) else 0.0, free_centre[fk] if len(fv) else 0.0
+        )
+        return th_w, c0
+
     def fun(x: np.ndarray) -> np.ndarray:
         a = x[A0:T0]
         t = x[T0:H0].reshape(-1, 2)
@@ -339,15 +354,7 @@ def solve(
         out.append(hv[:, 3] / SIGMA["walk_bias_m"])
         if len(wl_ids):
             pw, turn = warp_points(wl_bind, wl_xy, g, a, t)
-            hk, fk = np.maximum(wl_h_a, 0), np.maximum(wl_f_a, 0)
-            th_w = np.where(
-                on_h,
-                theta0[hk] + hv[hk, 0] if len(hv) else 0.0,
-                free_theta0[fk] + fv[fk, 0] if len(fv) else 0.0,
-            )
-            c0 = np.where(
-                on_h[:, None], centre[hk] if len(hv) else 0.0, free_centre[fk] if len(fv) else 0.0
-            )
+            th_w, c0 = wall_frame(hv, fv)
             rho = np.where(
                 on_h,
                 (hv[hk, 1] + 0.5 * wl_side_a * hv[hk, 2]) if len(hv) else 0.0,
@@ -434,15 +441,7 @@ def solve(
         n_l = len(wl_ids)
         if n_l:
             pw, _ = warp_points(wl_bind, wl_xy, g, a, t)
-            hk, fk = np.maximum(wl_h_a, 0), np.maximum(wl_f_a, 0)
-            th_w = np.where(
-                on_h,
-                theta0[hk] + hv[hk, 0] if len(hv) else 0.0,
-                free_theta0[fk] + fv[fk, 0] if len(fv) else 0.0,
-            )
-            c0 = np.where(
-                on_h[:, None], centre[hk] if len(hv) else 0.0, free_centre[fk] if len(fv) else 0.0
-            )
+            th_w, c0 = wall_frame(hv, fv)
             rel = pw - c0
             nx, ny = -np.sin(th_w), np.cos(th_w)
             sw, sr = SIGMA["wall_m"], SIGMA["wall_rad"]
