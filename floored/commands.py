@@ -57,6 +57,12 @@ class MapCommand(Command):
     def undo(self, doc: Document) -> None:
         doc.map = self._before
 
+    def replay(self, plan: FloorMap) -> None:
+        """Make the same edit on another plan (one solved anew: see
+        :class:`floored.adjust.engine.ConstraintCommand`); raises when what it edits is
+        not there."""
+        self._edit(plan)
+
 
 class RejectCommand(Command):
     """Remember that a proposal was rejected, so that no later run proposes it again."""
@@ -96,6 +102,14 @@ class MacroCommand(Command):
         for c in reversed(self.commands):
             c.undo(doc)
 
+    def keep_edits(self, edits: list[MapCommand]) -> None:
+        """Pass the edits done before this step on to the steps in it that solve the
+        plan anew, each also given the edits made by the steps before it here."""
+        for k, c in enumerate(self.commands):
+            keep = getattr(c, "keep_edits", None)
+            if callable(keep):
+                keep(edits + map_edits(self.commands[:k]))
+
 
 def rejected_keys(doc: Document) -> set[str]:
     """Keys of the proposals a person rejected in this document."""
@@ -103,6 +117,17 @@ def rejected_keys(doc: Document) -> set[str]:
     if not isinstance(review, dict) or not isinstance(review.get("rejected"), list):
         return set()
     return {k for k in review["rejected"] if isinstance(k, str)}
+
+
+def map_edits(commands: list[Command]) -> list[MapCommand]:
+    """The map edits among ``commands`` (inside macros too), in order."""
+    out: list[MapCommand] = []
+    for c in commands:
+        if isinstance(c, MapCommand):
+            out.append(c)
+        elif isinstance(c, MacroCommand):
+            out += map_edits(c.commands)
+    return out
 
 
 class History:
@@ -115,7 +140,11 @@ class History:
         self._listener = listener
 
     def push(self, command: Command) -> None:
-        """Do ``command`` and make it the newest undoable step."""
+        """Do ``command`` and make it the newest undoable step. A command that solves the
+        plan anew is given the map edits done so far, to make again on its plan."""
+        keep = getattr(command, "keep_edits", None)
+        if callable(keep):
+            keep(map_edits(self.undo_stack))
         command.do(self.doc)
         self.undo_stack.append(command)
         self.redo_stack.clear()

@@ -16,7 +16,7 @@ from floored.adjust.constraints import Constraint, RoomShape, from_json, to_json
 from floored.adjust.network import HallwayNetwork, build_network
 from floored.adjust.plan import build_plan, landmark_evidence
 from floored.adjust.solver import Solution, solve
-from floored.commands import Command
+from floored.commands import Command, MapCommand
 from floored.mapping import build_uncorrected_map
 from floored.model import Document, FloorMap
 
@@ -115,6 +115,17 @@ class ConstraintCommand(Command):
         self._before: tuple[list[Constraint], FloorMap | None] | None = None
         self._after: tuple[list[Constraint], FloorMap] | None = None
         self.solved: Solved | None = None
+        self._edits: list[MapCommand] = []
+        self.lost_edits: list[str] = []
+        """The kept edits that no longer applied to the new plan (what they edit is gone)."""
+
+    def keep_edits(self, edits: list[MapCommand]) -> None:
+        """The hand edits done before this command, in order: a solve builds the plan
+        anew from the evidence and the constraints, and then makes these edits again on
+        it, so that accepting or rejecting a proposal never throws a person's edits
+        away. The history that runs the command says which (``History.push``, and the
+        editor's session)."""
+        self._edits = list(edits)
 
     def do(self, doc: Document) -> None:
         if self._after is not None:  # redo: exactly the plan of the first time
@@ -129,9 +140,16 @@ class ConstraintCommand(Command):
         new = kept if self.remove else kept + self.constraints
         solved = solve_document(doc, new)
         self.solved = solved
+        plan = solved.plan.clone() if self._edits else solved.plan
+        self.lost_edits = []
+        for edit in self._edits:
+            try:
+                edit.replay(plan)
+            except (KeyError, ValueError, IndexError) as exc:
+                self.lost_edits.append(f"{edit.text}: {exc}")
         _store(doc, new)
-        doc.map = solved.plan
-        self._after = (new, solved.plan.clone())
+        doc.map = plan
+        self._after = (new, plan.clone())
 
     def undo(self, doc: Document) -> None:
         assert self._before is not None
