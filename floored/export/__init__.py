@@ -35,6 +35,7 @@ def export_document(
     style: str = "plan",
     resolution: float = 0.05,
     margin: float = 2.0,
+    robot_radius: float = 0.0,
 ) -> list[Path]:
     """Export ``doc``'s current map to ``path`` as ``to`` (dxf, png or svg); return the
     files written.
@@ -42,9 +43,10 @@ def export_document(
     ``style`` is ``"plan"`` (presentation plan) or, for png, ``"occupancy"``: a trinary
     occupancy map with a world file (``.pgw``) and a ROS map_server ``.yaml`` beside it,
     written all together or not at all. ``resolution`` is metres per pixel and
-    ``margin`` metres around the map (rasters only). Raises InputError for an unknown
-    format or style, a bad resolution or margin, a raster too large, or an unwritable
-    path; a failed export leaves no file behind.
+    ``margin`` metres around the map (rasters only); ``robot_radius`` (occupancy only)
+    inflates the occupied cells by that many metres. Raises InputError for an unknown
+    format or style, a bad resolution, margin or robot radius, a raster too large, or an
+    unwritable path; a failed export leaves no file behind.
     """
     fmt = str(to).lower()
     if fmt not in FORMATS:
@@ -53,12 +55,15 @@ def export_document(
         raise InputError(f"unknown style {style!r} for {fmt}: use {' or '.join(STYLES[fmt])}")
     _check_number("resolution", resolution, positive=True)
     _check_number("margin", margin, positive=False)
+    _check_number("robot_radius", robot_radius, positive=False)
+    if robot_radius and style != "occupancy":
+        raise InputError("robot_radius is for the occupancy map only (style occupancy)")
     target = Path(path)
     scene = build_scene(doc)
     if fmt == "dxf":
         return _write_checked({target: _dxf_bytes(scene)}, {target: verify.check_dxf})
     if fmt == "png" and style == "occupancy":
-        return _write_occupancy(scene, target, resolution, margin)
+        return _write_occupancy(doc, scene, target, resolution, margin, robot_radius)
     from floored.export import qt_backend  # Qt only now, when a plan is drawn
 
     if fmt == "png":
@@ -98,15 +103,19 @@ def _dxf_bytes(scene: Scene) -> bytes:
     return backend.to_bytes()
 
 
-def _write_occupancy(scene: Scene, target: Path, resolution: float, margin: float) -> list[Path]:
-    from floored.export.occupancy import render_occupancy
+def _write_occupancy(
+    doc: Document, scene: Scene, target: Path, resolution: float, margin: float, radius: float
+) -> list[Path]:
+    from floored.export.occupancy import render_occupancy, room_doors
 
     if target.suffix.lower() in (".pgw", ".yaml"):
         raise InputError(
             "the occupancy map's path names its PNG; the .pgw and .yaml go beside it",
             file=str(target),
         )
-    files = render_occupancy(scene, target.name, resolution, margin)
+    files = render_occupancy(
+        scene, target.name, resolution, margin, doors_of=room_doors(doc), robot_radius=radius
+    )
     pgw, yaml = target.with_suffix(".pgw"), target.with_suffix(".yaml")
     return _write_checked(
         {target: files.png, pgw: files.pgw, yaml: files.yaml},
