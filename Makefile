@@ -20,6 +20,7 @@ $(STAMP): pyproject.toml scripts/system-packages.txt plugins/floored-diagonals/p
 
 test: $(STAMP)
 	QT_QPA_PLATFORM=offscreen $(VENV)/bin/ruff check $(LINT_DIRS)
+	$(VENV)/bin/lint-imports
 	QT_QPA_PLATFORM=offscreen $(VENV)/bin/python -m pytest
 	QT_QPA_PLATFORM=offscreen $(VENV)/bin/python -m pytest plugins/floored-diagonals/tests
 

@@ -133,6 +133,7 @@ def cmd_export(args: argparse.Namespace) -> int:
             style=args.style,
             resolution=args.resolution,
             margin=args.margin,
+            robot_radius=args.robot_radius,
         )
     print("wrote " + ", ".join(str(p) for p in written))
     return EXIT_OK
@@ -182,6 +183,7 @@ def cmd_optimize(args: argparse.Namespace) -> int:
     from floored.io.native import load_document, save_document
     from floored.pipeline import optimize
 
+    doc = load_document(args.doc)  # first: a bad or too large document fails at once
     registry = _registry(args)
     loaded = {r.id: r for r in registry.loaded()}
     cue_ids = None
@@ -197,7 +199,6 @@ def cmd_optimize(args: argparse.Namespace) -> int:
         if cue_id not in loaded:
             raise InputError(f"--set: unknown cue {cue_id!r} (loaded: {', '.join(loaded)})")
         loaded[cue_id].cue_class.resolve_params(values)  # type: ignore[union-attr]
-    doc = load_document(args.doc)
     report = optimize(doc, registry, cue_ids=cue_ids, params=sets, timeout=_cue_timeout(args))
     save_document(doc, args.output)
     print(report.table())
@@ -232,6 +233,52 @@ def cmd_plugins(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_batch(args: argparse.Namespace) -> int:
+    """Optimise (and export) many floors on Dask; exit 3 when any floor failed."""
+    from floored import batch
+
+    if args.workers is not None and args.workers < 1:
+        raise InputError(f"--workers must be at least 1, not {args.workers}")
+    outdir = Path(args.output)
+    if outdir.exists() and not outdir.is_dir():
+        raise InputError("-o must be a folder, and this is a file", file=str(outdir))
+    registry = _registry(args)
+    loaded = {r.id: r for r in registry.loaded()}
+    cue_ids = [c.strip() for c in args.cues.split(",") if c.strip()] if args.cues else None
+    unknown = [c for c in cue_ids or [] if c not in loaded]
+    if unknown:
+        raise InputError(f"--cues: unknown cue {unknown[0]!r} (loaded: {', '.join(loaded)})")
+    sets = _parse_sets(args.set or [])
+    for cue_id, values in sets.items():
+        if cue_id not in loaded:
+            raise InputError(f"--set: unknown cue {cue_id!r} (loaded: {', '.join(loaded)})")
+        loaded[cue_id].cue_class.resolve_params(values)  # type: ignore[union-attr]
+    options = batch.BatchOptions(
+        outdir=str(outdir.resolve()),
+        to=batch.parse_formats(args.to),
+        force=args.force,
+        cues=tuple(cue_ids) if cue_ids is not None else None,
+        params=sets,
+        plugin_dirs=tuple(str(Path(p).resolve()) for p in args.plugins or ()),
+        cue_timeout=_cue_timeout(args),
+        limits=_limits(args),
+        evaluate=not args.no_evaluate,
+    )
+    floors = batch.plan_floors(batch.read_sources(args.source), options)
+    result = batch.run_batch(floors, options, workers=args.workers, scheduler=args.scheduler)
+    print(batch.summary(result, outdir))
+    if not result.ok:
+        for line in batch.failures(result.rows):
+            print(f"floored: failed: {line}", file=sys.stderr)
+        print(
+            f"floored: done with errors: {result.count('failed')} of {len(result.rows)} floors "
+            "failed (see the report); exit status 3",
+            file=sys.stderr,
+        )
+        return EXIT_DONE_WITH_ERRORS
+    return EXIT_OK
+
+
 def cmd_gui(args: argparse.Namespace) -> int:
     """Open the editor on DOC, or on the bundled sample floor."""
     from floored.io.native import load_document
@@ -250,6 +297,7 @@ COMMANDS: dict[str, Callable[[argparse.Namespace], int]] = {
     "optimize": cmd_optimize,
     "plugins": cmd_plugins,
     "gui": cmd_gui,
+    "batch": cmd_batch,
 }
 
 
@@ -379,6 +427,14 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--margin", type=float, default=2.0, help="png/svg: metres (default 2)")
     p.add_argument(
+        "--robot-radius",
+        type=float,
+        default=0.0,
+        metavar="M",
+        help="occupancy: inflate the walls into the free cells by M metres, as a costmap "
+        "does (default 0: none)",
+    )
+    p.add_argument(
         "--force",
         action="store_true",
         help="overwrite FILE even when it is the input or another floored document",
@@ -394,7 +450,54 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("doc", metavar="DOC", nargs="?", help="a document (default: the sample)")
     p.add_argument("--plugins", action="append", metavar="DIR", help=plugin_help)
-    for name in ("simulate", "evaluate", "optimize", "export", "gui"):
+    p = sub.add_parser(
+        "batch",
+        help="optimise (and export) many floors on Dask",
+        description="Optimise every floor of a manifest (a text file of paths, one a line, "
+        "relative to it, or a JSON list) or a folder (its *.floored.json), one Dask task "
+        "per floor, and write OUTDIR/NAME.floored.json, the exports, batch-report.json and "
+        "batch-report.csv. Floors whose outputs are complete are skipped (resume) unless "
+        "--force. Exit status 3: a floor failed (the others are done; see the report).",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog=_examples(
+            "floored batch floors/ -o out/ --to geojson,dxf",
+            "floored batch floors.txt -o out/ --workers 4",
+            "floored batch floors.json -o out/ --scheduler tcp://10.0.0.5:8786",
+        ),
+    )
+    p.add_argument("source", metavar="MANIFEST|DIR")
+    p.add_argument("-o", "--output", required=True, metavar="OUTDIR", help="output folder")
+    p.add_argument(
+        "--to",
+        metavar="F,G",
+        help="also export each floor: geojson, dxf, png, svg (comma-separated)",
+    )
+    engine = p.add_mutually_exclusive_group()
+    engine.add_argument(
+        "--workers",
+        type=int,
+        metavar="N",
+        help="worker processes of the local Dask cluster (default: one per CPU)",
+    )
+    engine.add_argument(
+        "--scheduler", metavar="ADDRESS", help="use this existing Dask scheduler instead"
+    )
+    p.add_argument(
+        "--force", action="store_true", help="redo floors whose outputs are already complete"
+    )
+    p.add_argument(
+        "--no-evaluate",
+        action="store_true",
+        help="leave out the evaluation of floors that have a truth (faster)",
+    )
+    p.add_argument("--cues", metavar="A,B", help="run only these cues (ids, comma-separated)")
+    p.add_argument(
+        "--set", action="append", metavar="CUE.PARAM=VALUE", help="set a cue parameter (repeatable)"
+    )
+    p.add_argument("--plugins", action="append", metavar="DIR", help=plugin_help)
+    p.add_argument("--cue-timeout", type=float, metavar="SECONDS", help=timeout_help)
+
+    for name in ("simulate", "evaluate", "optimize", "export", "gui", "batch"):
         _add_limit_options(sub.choices[name])
     return parser
 
