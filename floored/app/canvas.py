@@ -117,6 +117,13 @@ class MapCanvas(QGraphicsView):
             return
         self.fit(target.adjusted(-span * 0.4, -span * 0.4, span * 0.4, span * 0.4), margin=0)
 
+    def zoom_to(self, rect: QRectF, margin: float = 0.3, min_span: float = 24.0) -> None:
+        """Zoom to ``rect`` (a problem's bounds) with ``margin`` of its size on every
+        side, never closer than ``min_span`` metres across (a door is a point)."""
+        span = max(rect.width(), rect.height())
+        pad = max(span * margin, (min_span - span) / 2, 0.0)
+        self.fit(rect.adjusted(-pad, -pad, pad, pad), margin=0)
+
     def visible_rect(self) -> QRectF:
         """The model rectangle shown in the viewport."""
         return self.mapToScene(self.viewport().rect()).boundingRect()

@@ -74,6 +74,27 @@ def confirm(parent: QWidget | None, title: str, text: str, action: str) -> bool:
     return box.clickedButton() is go
 
 
+def ask_despite_errors(parent: QWidget | None, action: str, errors: list[str]) -> bool:
+    """Whether to ``action`` ("Save", "Export") a plan the validator finds errors in;
+    Cancel is the default."""
+    n = len(errors)
+    shown = "\n".join(f"• {e}" for e in errors[:5]) + (f"\n… and {n - 5} more" if n > 5 else "")
+    box = QMessageBox(
+        QMessageBox.Icon.Warning,
+        f"{action} with errors",
+        f"The validator finds {n} error{'s' * (n != 1)} in this plan. {action} it anyway?",
+        QMessageBox.StandardButton.NoButton,
+        parent,
+    )
+    box.setInformativeText(shown + "\n\nThe Validator panel lists them all and frames each.")
+    go = box.addButton(f"&{action} anyway", QMessageBox.ButtonRole.AcceptRole)
+    cancel = box.addButton(QMessageBox.StandardButton.Cancel)
+    cancel.setText("&Cancel")
+    box.setDefaultButton(cancel)
+    box.exec()
+    return box.clickedButton() is go
+
+
 def open_path(parent: QWidget | None, folder: str) -> str | None:
     """A document to open, or None."""
     path, _ = QFileDialog.getOpenFileName(parent, "Open document", folder, DOCUMENT_FILTER)

@@ -3,6 +3,7 @@ through the same exporters as ``floored export``."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 
 from PySide6.QtCore import QObject, Qt, Signal
@@ -47,6 +48,8 @@ class ExportMenu(QObject):
         self.settings = settings
         self.widget = parent
         self.actions: dict[tuple[str, str], QAction] = {}
+        self.guard: Callable[[str], bool] | None = None
+        """Asked before an export ("Export"): False stops it (see FileController.guard)."""
         self._folder: tuple[int, Path] | None = None
         """(document generation, folder) of the last export of the open document."""
 
@@ -70,6 +73,8 @@ class ExportMenu(QObject):
 
     def ask_and_export(self, to: str, style: str = "plan") -> list[Path]:
         """Ask for a file name, then export; errors are one line in a message box."""
+        if self.guard is not None and not self.guard("Export"):
+            return []
         filters = next(f for t, s, _x, f in FORMATS if (t, s) == (to, style))
         base = (
             self.session.path.name.split(".")[0]

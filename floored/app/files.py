@@ -12,6 +12,7 @@ from __future__ import annotations
 import json
 import threading
 import uuid
+from collections.abc import Callable
 from dataclasses import dataclass
 from datetime import datetime
 from pathlib import Path
@@ -82,6 +83,9 @@ class FileController(QObject):
         self._lock: QLockFile | None = None
         self._autosaved_revision = -1
         self._writing: threading.Event | None = None
+        self.guard: Callable[[str], bool] | None = None
+        """Asked before a save ("Save"): False stops it (the window asks about the
+        validator's errors)."""
         self.timer = QTimer(self)
         self.timer.setInterval(autosave_ms)
         self.timer.timeout.connect(self.autosave)
@@ -123,12 +127,16 @@ class FileController(QObject):
         """Save to the document's file (Save As for a new document)."""
         if self.session.path is None:
             return self.save_as()
+        if self.guard is not None and not self.guard("Save"):
+            return False
         return self.write(self.session.path)
 
     def save_as(self) -> bool:
         """Ask where, then save."""
         from floored.app.launch import is_bundled
 
+        if self.guard is not None and not self.guard("Save"):
+            return False
         folder = Path(self.settings.last_dir())
         if is_bundled(folder / "x"):
             folder = Path.home()

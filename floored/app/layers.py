@@ -54,6 +54,9 @@ class MapScene(QGraphicsScene):
         self.detail.setParentItem(self.roots["labels"])
         self.highlight = LayerRoot("highlight", style.Z_HIGHLIGHT)
         self.addItem(self.highlight)
+        self.problem = LayerRoot("problem", style.Z_PROBLEM)
+        """The validator's selected problem (drawn apart from the proposal highlight)."""
+        self.addItem(self.problem)
         self.counts: dict[str, int] = {layer.key: 0 for layer in style.LAYERS}
         self.samples: SamplesItem | None = None
         self._data_rect = QRectF()
@@ -237,6 +240,46 @@ class MapScene(QGraphicsScene):
             MarkerItem(
                 point, "ring", style.HIGHLIGHT_FILL, style.HIGHLIGHT, size=20, width=2.5
             ).setParentItem(self.highlight)
+
+    def set_problem(self, geom: BaseGeometry | None, severity: str = "error") -> None:
+        """Outline a validator problem's geometry, hatched in its severity's colour
+        (None clears it)."""
+        self.problem.clear()
+        if geom is None:
+            return
+        colour = style.PROBLEM_COLOURS.get(severity, style.PROBLEM_COLOURS["warning"])
+        path = geometry_path(geom)
+        if not path.isEmpty():
+            item = QGraphicsPathItem(path, self.problem)
+            pen = QPen(colour, 2.6)
+            pen.setCosmetic(True)
+            pen.setDashPattern([4.0, 2.0])
+            item.setPen(pen)
+            fill = QBrush(colour, Qt.BrushStyle.BDiagPattern)
+            fill.setTransform(fill.transform().scale(0.25, 0.25))
+            item.setBrush(fill)
+            item.setAcceptedMouseButtons(Qt.MouseButton.NoButton)
+        points = geometry_points(geom)
+        for point in points[:2000]:  # an uncovered-trace warning has thousands
+            size, width = (18, 2.4) if len(points) <= 20 else (6, 1.2)
+            MarkerItem(point, "ring", None, colour, size=size, width=width).setParentItem(
+                self.problem
+            )
+
+    def select_elements(self, ids: tuple[str, ...] | list[str]) -> int:
+        """Select the rooms and walls among ``ids`` (others are not selectable);
+        returns how many are selected."""
+        self.clearSelection()
+        wanted = set(ids)
+        n = 0
+        for key, attr in (("rooms", "room_id"), ("walls", "wall_id")):
+            for item in self.roots[key].childItems():
+                if getattr(item, attr, None) in wanted and (
+                    item.flags() & QGraphicsItem.GraphicsItemFlag.ItemIsSelectable
+                ):
+                    item.setSelected(True)
+                    n += 1
+        return n
 
     # -- state
 

@@ -36,6 +36,7 @@ from floored.app.plugins_dialog import PluginsDialog
 from floored.app.proposals_panel import ProposalsPanel
 from floored.app.session import Session
 from floored.app.settings import Settings
+from floored.app.validator_dock import Validation, Validator, ValidatorPanel
 from floored.app.window_actions import (
     SHORTCUTS,
     accept_all_text,
@@ -44,6 +45,7 @@ from floored.app.window_actions import (
     build_toolbar,
 )
 from floored.app.workers import CueJob, CueRunner, Evaluator, Pool
+from floored.checks import Problem
 from floored.cues.api import Proposal
 from floored.geometry import ring_polygon
 from floored.model import Document
@@ -81,6 +83,7 @@ class MainWindow(QMainWindow):
         self.pool = Pool(self)
         self.runner = CueRunner(self.pool, self)
         self.evaluator = Evaluator(self.pool, parent=self)
+        self.validator = Validator(self.session, self)
         self.files = FileController(self.session, self.settings, self, self.pool, autosave_ms)
         self.exports = ExportMenu(self.session, self.settings, self)
         self.scene = MapScene(self)
@@ -101,6 +104,7 @@ class MainWindow(QMainWindow):
         self.cues_panel = CuesPanel(self.registry)
         self.proposals_panel = ProposalsPanel()
         self.metrics_panel = MetricsPanel()
+        self.validator_panel = ValidatorPanel()
         self.undo_view = QUndoView(self.session.stack)
         self.undo_view.setEmptyLabel("<opened>")
         self.undo_view.setObjectName("history")
@@ -128,8 +132,9 @@ class MainWindow(QMainWindow):
     def default_layout(self) -> None:
         """Docks for the window's width that leave the canvas at least
         :data:`CANVAS_SHARE` of it: below :data:`WIDE`, one column on the right (the
-        cues and layers tabbed behind the proposals, the history behind the metrics);
-        from there, layers and cues on the left, proposals and metrics on the right."""
+        cues and layers tabbed behind the proposals, the validator and history behind
+        the metrics); from there, layers, cues and the validator on the left, proposals
+        and metrics on the right."""
         self._needs_layout = False
         w, h = max(self.width(), 640), max(self.height(), 480)
         d = self.docks
@@ -138,12 +143,13 @@ class MainWindow(QMainWindow):
             dock.setFloating(False)
             self.removeDockWidget(dock)
         if w < WIDE:
-            for key in ("proposals", "metrics", "cues", "layers", "history"):
+            for key in ("proposals", "metrics", "cues", "layers", "validator", "history"):
                 self.addDockWidget(right, d[key])
             self.splitDockWidget(d["proposals"], d["metrics"], Qt.Orientation.Vertical)
             self.tabifyDockWidget(d["proposals"], d["cues"])
             self.tabifyDockWidget(d["cues"], d["layers"])
-            self.tabifyDockWidget(d["metrics"], d["history"])
+            self.tabifyDockWidget(d["metrics"], d["validator"])
+            self.tabifyDockWidget(d["validator"], d["history"])
             self._settle()
             column = int(w * (1 - CANVAS_SHARE) * 0.8)
             self.resizeDocks([d["proposals"]], [column], Qt.Orientation.Horizontal)
@@ -155,6 +161,7 @@ class MainWindow(QMainWindow):
         else:
             self.addDockWidget(left, d["layers"])
             self.splitDockWidget(d["layers"], d["cues"], Qt.Orientation.Vertical)
+            self.splitDockWidget(d["cues"], d["validator"], Qt.Orientation.Vertical)
             self.addDockWidget(right, d["proposals"])
             self.splitDockWidget(d["proposals"], d["metrics"], Qt.Orientation.Vertical)
             self.tabifyDockWidget(d["metrics"], d["history"])
@@ -165,7 +172,9 @@ class MainWindow(QMainWindow):
                 Qt.Orientation.Horizontal,
             )
             self.resizeDocks(
-                [d["layers"], d["cues"]], [int(h * 0.26), int(h * 0.62)], Qt.Orientation.Vertical
+                [d["layers"], d["cues"], d["validator"]],
+                [int(h * 0.235), int(h * 0.43), int(h * 0.24)],
+                Qt.Orientation.Vertical,
             )
             self.resizeDocks(
                 [d["proposals"], d["metrics"]],
@@ -209,6 +218,7 @@ class MainWindow(QMainWindow):
         self._dock("cues", "Cues", self.cues_panel, left)
         self._dock("proposals", "Proposals", self.proposals_panel, right)
         metrics = self._dock("metrics", "Metrics", self.metrics_panel, right)
+        self._dock("validator", "Validator", self.validator_panel, left)
         history = self._dock("history", "History", self.undo_view, right)
         self.tabifyDockWidget(metrics, history)
         metrics.raise_()
@@ -265,6 +275,12 @@ class MainWindow(QMainWindow):
         self.evaluator.evaluated.connect(self.metrics_panel.show_result)
         self.evaluator.busy.connect(self.metrics_panel.set_busy)
         self.evaluator.failed.connect(lambda _l, e: self.show_error_message(f"Evaluation: {e}"))
+        self.validator.validated.connect(self._on_validated)
+        self.validator.failed.connect(lambda e: self.show_error_message(f"Validator: {e}"))
+        self.validator_panel.selected.connect(self._on_problem_selected)
+        self.validator_panel.kept.connect(self._on_problem_kept)
+        self.files.guard = self.may_write
+        self.exports.guard = self.may_write
         self.files.recentChanged.connect(self._fill_recent)
         self.files.message.connect(self.status)
         self.exports.message.connect(self.status)
@@ -374,6 +390,9 @@ class MainWindow(QMainWindow):
         self.cues_panel.reset()
         self.scene.set_highlight(None)
         self.scene.set_proposals([])
+        self.validator_panel.clear()
+        self.scene.set_problem(None)
+        self.validator.request(now=True)
         self.selection_label.setText("")
         self.scene.set_data(doc)
         self._refresh_map()
@@ -408,6 +427,7 @@ class MainWindow(QMainWindow):
             self._map_dirty = True
             QTimer.singleShot(0, self._refresh_map)
         self._request_metrics()
+        self.validator.request()
 
     def _refresh_map(self) -> None:
         self._map_dirty = False
@@ -571,8 +591,6 @@ class MainWindow(QMainWindow):
             )
         if not proposals:
             return 0
-        if not self._may_solve([p for p in proposals if _solves_when_accepted(p)], "Accept"):
-            return 0
         if self.show_before:
             self.set_before(False)
         n = self.session.accept(proposals)
@@ -581,32 +599,10 @@ class MainWindow(QMainWindow):
             self.proposals_panel.next_pending()
         return n
 
-    def _may_solve(self, solving: list[Proposal], verb: str) -> bool:
-        """Ask before a solve replaces direct edits (Undo brings them back)."""
-        lost = self.session.edits_a_solve_replaces() if solving else []
-        if not lost:
-            return True
-        shown = "; ".join(lost[:3]) + (f"; and {len(lost) - 3} more" if len(lost) > 3 else "")
-        n = len(lost)
-        return dialogs.confirm(
-            self,
-            "Solve the plan again",
-            f"{verb}ing {solving[0].message!r}"
-            + (f" and {len(solving) - 1} more" if len(solving) > 1 else "")
-            + " solves the plan again from the evidence, which replaces "
-            f"{n} direct edit{'s' * (n != 1)} made since the last solve ({shown}). "
-            "Undo brings them back.",
-            f"&{verb} and solve",
-        )
-
     def reject_many(self, proposals: list[Proposal]) -> int:
         """Reject proposals as one undo step; move on to the next one."""
         if len(proposals) == 1:
             return int(self.reject(proposals[0]))
-        accepted, _rejected = self.session.review_states()
-        solving = [p for p in proposals if p.key in accepted and _solves_when_accepted(p)]
-        if not self._may_solve(solving, "Reject"):
-            return 0
         n = self.session.reject_many(proposals)
         if n:
             self.status(f"Rejected {n} proposals: the cues will not propose them again")
@@ -637,10 +633,6 @@ class MainWindow(QMainWindow):
         self.scene.set_highlight(unary_union(parts) if parts else None)
 
     def reject(self, proposal: Proposal) -> bool:
-        accepted, _rejected = self.session.review_states()
-        taken_back = proposal.key in accepted and _solves_when_accepted(proposal)
-        if not self._may_solve([proposal] if taken_back else [], "Reject"):
-            return False
         ok = self.session.reject(proposal)
         if ok:
             self.status("Rejected: the cue will not propose it again")
@@ -666,6 +658,64 @@ class MainWindow(QMainWindow):
             f"{proposal.cue} · {proposal.kind} · {proposal.confidence:.2f} · {state}: "
             f"{proposal.message}"
         )
+
+    # ------------------------------------------------------------------ validator
+
+    def _on_validated(self, result: Validation) -> None:
+        self.validator_panel.show_result(result)
+        n = len(result.problems)
+        self.docks["validator"].setWindowTitle(f"Validator ({n})" if n else "Validator")
+
+    def _on_problem_selected(self, problem: Problem | None) -> None:
+        """Frame a problem the person selected, highlight it and select its rooms and
+        walls (so that Delete or a drag fixes it, through undo)."""
+        if problem is None:
+            self.scene.set_problem(None)
+            return
+        if self.show_before:  # problems are the current map's
+            self.set_before(False)
+        self.flush()
+        self.scene.set_problem(problem.geometry, problem.severity)
+        rect = geometry_rect(problem.geometry)
+        if rect is not None:
+            self.canvas.zoom_to(rect)
+        self.scene.select_elements(problem.objects)
+        self.status(f"{problem.severity.capitalize()}: {problem.message}")
+
+    def _on_problem_kept(self, problem: Problem | None) -> None:
+        """A new check: the selected problem's new geometry, or no highlight (fixed)."""
+        if problem is None:
+            self.scene.set_problem(None)
+        else:
+            self.scene.set_problem(problem.geometry, problem.severity)
+
+    def show_validator(self) -> None:
+        """Show the validator dock in front of the docks tabbed with it."""
+        dock = self.docks["validator"]
+        dock.show()
+        dock.raise_()
+
+    def toggle_validator(self) -> None:
+        """View > Validator: bring the dock to the front, or close it when in front."""
+        dock = self.docks["validator"]
+        if in_front(dock):
+            dock.close()
+        else:
+            self.show_validator()
+        self.act_validator.setChecked(not dock.isHidden())
+
+    def may_write(self, action: str) -> bool:
+        """Before a save or export: True when the plan has no errors, or the person
+        chose to go on despite them (else the validator is shown)."""
+        errors = self.validator.current().errors
+        if not errors:
+            return True
+        if dialogs.ask_despite_errors(self, action, [p.message for p in errors]):
+            return True
+        self.show_validator()
+        n = len(errors)
+        self.status(f"{action} canceled: the plan has {n} error{'s' * (n != 1)}")
+        return False
 
     # ------------------------------------------------------------------ editing
 
@@ -716,21 +766,19 @@ class MainWindow(QMainWindow):
             return
         self.runner.cancel()
         self.evaluator.stop()
+        self.validator.stop()
         self.pool.wait(10000)
+        self.validator.pool.wait(10000)
         self.files.shutdown()
         self.settings.set_window_state(self.saveGeometry(), self.saveState(), self.screen_key())
         self.settings.sync()
         event.accept()
 
 
-def _solves_when_accepted(proposal: Proposal) -> bool:
-    """Whether accepting (or taking back) ``proposal`` solves the plan again."""
-    from floored.app.session import solves
-
-    try:
-        return solves(proposal.fix())
-    except Exception:  # noqa: BLE001 - a fix that cannot be built is reported on accept
-        return False
+def in_front(dock: QDockWidget) -> bool:
+    """Whether a dock shows (Qt keeps the docks tabbed behind another "visible",
+    parked out of sight)."""
+    return dock.isVisible() and not dock.visibleRegion().isEmpty()
 
 
 def _ratio(pixels_per_metre: float, dpi: float = 96.0) -> str:

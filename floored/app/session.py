@@ -22,18 +22,18 @@ from floored.adjust.engine import (
 )
 from floored.app.staleness import touched_ids
 from floored.app.undo import ModelUndoCommand, accepted_keys, done_edits
-from floored.commands import Command, MacroCommand, RejectCommand, rejected_keys
+from floored.commands import (
+    Command,
+    MacroCommand,
+    MapCommand,
+    RejectCommand,
+    map_edits,
+    rejected_keys,
+)
 from floored.cues.api import Proposal
 from floored.errors import one_line_error
 from floored.mapping import build_uncorrected_map
 from floored.model import Document, FloorMap
-
-
-def solves(command: Command) -> bool:
-    """Whether ``command`` solves the plan again (builds it anew from the evidence)."""
-    if isinstance(command, ConstraintCommand):
-        return True
-    return isinstance(command, MacroCommand) and any(solves(c) for c in command.commands)
 
 
 class MarkOptimized(Command):
@@ -141,11 +141,13 @@ class Session(QObject):
         when it raised, leaving the document as it was. An ``edit`` records the plan
         elements it changed, which makes proposals on them stale (:meth:`changed_since`)."""
         before = self.current_map() if edit else None
+        self._keep_edits(command)
         try:
             command.do(self.doc)
         except Exception as exc:  # noqa: BLE001 - a failing fix must not take the editor down
             self.error.emit(f"{command.text}: {one_line_error(exc)}")
             return False
+        self._report_lost_edits(command)
         touched = touched_ids(before, self.current_map()) if edit else frozenset()
         step = ModelUndoCommand(
             self.doc,
@@ -160,20 +162,32 @@ class Session(QObject):
         self.stack.push(step)
         return True
 
-    def edits_a_solve_replaces(self) -> list[str]:
-        """The direct edits in the plan now that solving it again would replace (those
-        done since its last solve): a solve builds the plan from the evidence and the
-        accepted constraints (:class:`floored.adjust.engine.ConstraintCommand`)."""
-        out: list[str] = []
+    def done_map_edits(self) -> list[MapCommand]:
+        """The map edits that are done now (below the stack's index), in order."""
+        commands = []
         for i in range(self.stack.index()):
             step = self.stack.command(i)
-            if not isinstance(step, ModelUndoCommand):
-                continue
-            if solves(step.command):
-                out = []
-            elif step.touched:
-                out.append(step.text())
-        return out
+            if isinstance(step, ModelUndoCommand):
+                commands.append(step.command)
+        return map_edits(commands)
+
+    def _keep_edits(self, command: Command, also: Iterable[Command] = ()) -> None:
+        """Give a command that solves the plan anew the edits to make again on it (the
+        done ones, then ``also``): accepting or rejecting never throws edits away."""
+        keep = getattr(command, "keep_edits", None)
+        if callable(keep):
+            keep(self.done_map_edits() + map_edits(list(also)))
+
+    def _report_lost_edits(self, command: Command) -> None:
+        """Say which kept edits a solve could not make again (what they edit is gone)."""
+        lost = list(getattr(command, "lost_edits", []))
+        for c in getattr(command, "commands", []):
+            lost += getattr(c, "lost_edits", [])
+        if lost:
+            n = len(lost)
+            self.error.emit(
+                f"{n} edit{'s' * (n != 1)} no longer apply to the solved plan: " + "; ".join(lost[:3])
+            )
 
     def done_edits(self) -> frozenset[int]:
         """The direct edits that are done now (a baseline for :meth:`changed_since`)."""
@@ -212,6 +226,7 @@ class Session(QObject):
         )
         step = merged([c for _, c in built], label)
         if step is not None:
+            self._keep_edits(step)
             try:
                 step.do(self.doc)
             except Exception as exc:  # noqa: BLE001 - retried one fix at a time below
@@ -219,11 +234,13 @@ class Session(QObject):
                     self.error.emit(f"accepting {built[0][0].key}: {one_line_error(exc)}")
                     return 0
             else:
+                self._report_lost_edits(step)
                 self._push_done(self._optimized(step, label), label, [p for p, _ in built])
                 return len(built)
         done: list[Command] = []
         accepted: list[Proposal] = []
         for p, command in built:
+            self._keep_edits(command, done)
             try:
                 command.do(self.doc)
             except Exception as exc:  # noqa: BLE001 - reported, the others go on

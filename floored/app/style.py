@@ -110,5 +110,9 @@ STATE_COLOURS = {
 }
 """Proposal review states and corner statuses."""
 
+PROBLEM_COLOURS = {"error": rgba(200, 30, 45), "warning": rgba(200, 130, 0)}
+"""The validator's selected problem, by severity."""
+
 Z_HIGHLIGHT = 90
+Z_PROBLEM = 91
 Z_HANDLES = 95

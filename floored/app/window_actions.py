@@ -33,6 +33,7 @@ SHORTCUTS = (
     ("Delete", "delete the selected room or wall"),
     ("Drag on empty canvas", "select the proposals it touches (Shift adds); A / R act on all"),
     ("Ctrl+Z / Ctrl+Shift+Z", "undo / redo"),
+    ("Alt+Shift+V", "show or hide the validator (selecting a problem frames it)"),
 )
 
 
@@ -153,6 +154,16 @@ def build_actions(w: MainWindow) -> None:
     )
     for action in (w.act_accept, w.act_reject, w.act_accept_all):
         action.setEnabled(False)  # until the proposals panel has something to act on
+    w.act_validator = a(
+        "&Validator",
+        w.toggle_validator,
+        QKeySequence("Alt+Shift+V"),
+        tip="Show the problems of the current plan: overlaps, cut hallways, rooms "
+        "without a way in, landmarks far from their samples",
+    )
+    w.act_validator.setCheckable(True)
+    w.act_validator.setChecked(not w.docks["validator"].isHidden())
+    w.docks["validator"].toggleViewAction().toggled.connect(w.act_validator.setChecked)
     w.act_plugins = a("&Plugins…", w.show_plugins)
     w.act_shortcuts = a("&Keyboard shortcuts", w.show_shortcuts)
     w.act_about = a("&About floored", w.show_about)
@@ -180,6 +191,7 @@ def build_menus(w: MainWindow) -> None:
     m.addSeparator()
     m.addActions([w.act_before, w.act_after, w.act_toggle_before])
     m.addSeparator()
+    m.addAction(w.act_validator)
     panels = m.addMenu("&Panels")
     for dock in w.docks.values():
         panels.addAction(dock.toggleViewAction())

@@ -146,6 +146,9 @@ class DialogRecorder:
         self.open_answer: str | None = None
         self.save_path_answer: str | None = None
         self.confirm_answer = True
+        self.despite_errors_answer = True
+        self.despite_errors: list[tuple[str, list[str]]] = []
+        """(action, error messages) of every "Save anyway" / "Export anyway" question."""
         self.asked: list[str] = []
 
     def install(self, monkeypatch) -> None:
@@ -158,6 +161,11 @@ class DialogRecorder:
         monkeypatch.setattr(dialogs, "open_path", lambda _p, _f: self.open_answer)
         monkeypatch.setattr(dialogs, "save_path", lambda *_a: self.save_path_answer)
         monkeypatch.setattr(dialogs, "confirm", self._confirm)
+        monkeypatch.setattr(dialogs, "ask_despite_errors", self._despite_errors)
+
+    def _despite_errors(self, _parent, action, errors):
+        self.despite_errors.append((action, list(errors)))
+        return self.despite_errors_answer
 
     def _ask_save(self, _parent, name):
         self.asked.append(f"save {name}")
@@ -189,6 +197,13 @@ def run_all(qtbot, window, timeout=10000):
         window.cues_panel.run_all.click()
     window.flush()
     return blocker.args[0]
+
+
+def wait_validated(qtbot, window, timeout=10000):
+    """Wait until the validator shows the problems of the document as it is now."""
+    window.flush()
+    qtbot.waitUntil(lambda: window.validator.idle, timeout=timeout)
+    return window.validator.last
 
 
 def wait_metrics(qtbot, window, timeout=15000):

@@ -132,29 +132,29 @@ def test_a_hand_edit_alone_leaves_the_plan_uncorrected(window):
     assert window.session.doc.map.source == "uncorrected"
 
 
-def test_a_solve_that_would_replace_direct_edits_asks_first(qtbot, make_window, raw_doc, dialog):
+def test_a_direct_edit_survives_accepting_and_rejecting_proposals(
+    qtbot, make_window, raw_doc, dialog
+):
+    """A solve builds the plan anew from the evidence, then makes the edits done
+    before it again (floored.adjust.engine.ConstraintCommand.keep_edits): nothing asks,
+    nothing is lost, and undo steps back through both."""
     registry = Registry.discover()
     if "walls" not in {r.id for r in registry.loaded()}:
         pytest.skip("the built-in cues are not installed")
     window = make_window(raw_doc, registry=registry)
     run_all(qtbot, window, timeout=30000)
-    wall = next(p for p in window.proposals_panel.proposals() if p.cue == "walls")
+    walls = [p for p in window.proposals_panel.proposals() if p.cue == "walls"]
     window.scene.select_element("room", "R6")
     window.delete_selected()
-    dialog.confirm_answer = False
-    assert window.accept([wall]) == 0  # asked, and kept the edit
-    assert "Delete room R6" in dialog.asked[-1]
-    assert not any(r.id == "R6" for r in window.session.current_map().rooms)
-    dialog.confirm_answer = True
     asked = len(dialog.asked)
-    assert window.accept([wall]) == 1  # told, the solve builds the plan anew
-    assert len(dialog.asked) == asked + 1
-    window.act_undo.trigger()  # and undo brings the edit back
+    assert window.accept([walls[0]]) == 1
+    assert len(dialog.asked) == asked, "no question: the edit is kept"
     assert not any(r.id == "R6" for r in window.session.current_map().rooms)
-    window.act_redo.trigger()
-    other = next(
-        p for p in window.proposals_panel.proposals() if p.cue == "walls" and p is not wall
-    )
-    asked = len(dialog.asked)
-    assert window.accept([other]) == 1  # no direct edit since the last solve: no question
-    assert len(dialog.asked) == asked
+    assert window.session.doc.map.source == "optimized"
+    assert window.reject(walls[0])  # taken back: solved again, still without R6
+    assert not any(r.id == "R6" for r in window.session.current_map().rooms)
+    window.act_undo.trigger()  # the reject
+    window.act_undo.trigger()  # the accept
+    assert not any(r.id == "R6" for r in window.session.current_map().rooms)
+    window.act_undo.trigger()  # the delete
+    assert any(r.id == "R6" for r in window.session.current_map().rooms)
