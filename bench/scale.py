@@ -6,7 +6,8 @@ with their truth, so that every stage has realistic work: hallways, walls, corne
 rooms, traces. Each stage is one ``floored`` command in its own process (optimise,
 evaluate, and the DXF, GeoJSON and PNG exports), measured for wall time and peak
 resident memory (``wait4``'s ``ru_maxrss``). Prints a markdown table and, per stage,
-the log-log slope of time against the number of landmarks (1 is linear, 2 quadratic).
+the log-log slope of time against the number of landmarks (1 is linear, 2 quadratic),
+over all sizes and over the last step alone.
 """
 
 from __future__ import annotations
@@ -104,20 +105,30 @@ def main() -> None:
             limits = ["--max-extent", "100000"]
             table["optimize"].append(run(["optimize", str(src), "-o", str(opt), *limits]))
             table["evaluate"].append(run(["evaluate", str(opt), *limits]))
+            # PNG at 0.1 m a pixel: a 64-tile floor at the default 0.05 m is past the
+            # raster limit (100 megapixels).
+            extra = {"dxf": [], "geojson": [], "png": ["--resolution", "0.1"]}
             for fmt in ("dxf", "geojson", "png"):
                 out = Path(tmp, f"t{k}.{fmt}")
                 table[f"export {fmt}"].append(
-                    run(["export", str(opt), "--to", fmt, "-o", str(out), *limits])
+                    run(["export", str(opt), "--to", fmt, "-o", str(out), *limits, *extra[fmt]])
                 )
             print(f"{k} tiles ({sizes[-1]} landmarks) done", file=sys.stderr, flush=True)
     head = " | ".join(f"{n} landmarks" for n in sizes)
-    print(f"| stage | {head} | slope |")
-    print("|---|" + "---|" * len(sizes) + "---|")
+    print(f"| stage | {head} | slope | slope, last step |")
+    print("|---|" + "---|" * len(sizes) + "---|---|")
     for s in stages:
         secs = np.array([t for t, _ in table[s]])
         slope = np.polyfit(np.log(sizes), np.log(secs), 1)[0] if len(sizes) > 1 else float("nan")
+        # The fit over all sizes is pulled down by each command's fixed start-up (about
+        # a second of imports); the last step shows the growth where the floor dominates.
+        last = (
+            np.log(secs[-1] / secs[-2]) / np.log(sizes[-1] / sizes[-2])
+            if len(sizes) > 1
+            else float("nan")
+        )
         cells = " | ".join(f"{t:.1f} s, {m:.0f} MB" for t, m in table[s])
-        print(f"| {s} | {cells} | {slope:.2f} |")
+        print(f"| {s} | {cells} | {slope:.2f} | {last:.2f} |")
 
 
 if __name__ == "__main__":
