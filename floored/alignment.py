@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import cv2
 import numpy as np
+from scipy.fft import next_fast_len
 from shapely import affinity
 from shapely.geometry.base import BaseGeometry
 
@@ -79,9 +80,12 @@ def best_rigid_alignment(built: BaseGeometry, truth: BaseGeometry) -> dict[str, 
     minx, miny, maxx, maxy = truth.union(built).bounds
     x0, y0 = minx - pad, miny - pad
     res = raster_resolution(maxx - x0 + pad, maxy - y0 + pad)
+    # Padded to sizes whose FFT is fast (small prime factors): a raster side with a
+    # large prime factor made the FFTs several times slower. More zero margin changes
+    # no overlap.
     shape = (
-        int(np.ceil((maxy - y0 + pad) / res)),
-        int(np.ceil((maxx - x0 + pad) / res)),
+        next_fast_len(int(np.ceil((maxy - y0 + pad) / res)), real=True),
+        next_fast_len(int(np.ceil((maxx - x0 + pad) / res)), real=True),
     )
     truth_fft = np.fft.rfft2(rasterise(truth, x0, y0, shape, res))
     max_px = max(1, int(MAX_SHIFT_M / res))
