@@ -116,7 +116,14 @@ def cmd_export(args: argparse.Namespace) -> int:
 
     if args.resolution <= 0:
         raise InputError("--resolution must be > 0 (metres per pixel)")
+    georef = None
+    if args.georef is not None:
+        from floored.io.geojson import parse_georef
+
+        georef = parse_georef(args.georef)
     doc = load_document(args.doc)
+    if georef is not None:
+        doc.georef = georef  # overrides the document's own, for this export only
     _refuse_overwrite(args)
     if args.to == "geojson":
         from floored.io.geojson import export_geojson
@@ -409,6 +416,8 @@ def build_parser() -> argparse.ArgumentParser:
         formatter_class=argparse.RawDescriptionHelpFormatter,
         epilog=_examples(
             "floored export lab.floored.json --to geojson -o lab.geojson",
+            "floored export lab.floored.json --to geojson --georef 52.52,13.405,30 "
+            "-o lab-wgs84.geojson",
             "floored export lab.floored.json --to png --style occupancy "
             "--resolution 0.05 -o lab.png",
         ),
@@ -426,6 +435,14 @@ def build_parser() -> argparse.ArgumentParser:
         "--resolution", type=float, default=0.05, help="png: metres per pixel (default 0.05)"
     )
     p.add_argument("--margin", type=float, default=2.0, help="png/svg: metres (default 2)")
+    p.add_argument(
+        "--georef",
+        metavar="LAT,LON,BEARING",
+        help="place the plan on Earth (overrides the document's georef): local (0,0) is at "
+        "LAT,LON (WGS 84 degrees) and the plan's +y axis points BEARING degrees clockwise "
+        "from north (90: +y is east). geojson: WGS 84 lon/lat instead of local metres; "
+        "png/svg: turns the north arrow. Write --georef=-33.86,151.21,0 when LAT is negative",
+    )
     p.add_argument(
         "--robot-radius",
         type=float,

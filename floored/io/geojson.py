@@ -1,10 +1,13 @@
 """GeoJSON export of the current map (FORMAT.md section 2, RFC 7946).
 
 Without ``georef`` the coordinates stay local metres and the collection says so with the
-foreign member ``"floored:frame": "local-m"``. With ``georef`` they become WGS 84
-longitude/latitude through a local tangent plane at the origin: east and north metres
-from the rotated local frame, then degrees with the WGS 84 lengths of a degree at the
-origin's latitude. Over a building (< 1 km) that is exact to well under a centimetre.
+foreign member ``"floored:frame": "local-m"`` and, for GDAL (and so QGIS), with the
+legacy GeoJSON 2008 ``"crs"`` member naming a local engineering CRS in metres
+(:data:`LOCAL_CRS_WKT`): without it GDAL takes every GeoJSON for EPSG:4326 and reads the
+metres as degrees. With ``georef`` they become WGS 84 longitude/latitude through a local
+tangent plane at the origin: east and north metres from the rotated local frame, then
+degrees with the WGS 84 lengths of a degree at the origin's latitude. Over a building
+(< 1 km) that is exact to well under a centimetre.
 """
 
 from __future__ import annotations
@@ -18,13 +21,43 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
-from floored.errors import OutputError
+from floored.errors import InputError, OutputError
 from floored.geometry import circle_ring
 from floored.io.atomic import write_bytes_atomic
 from floored.mapping import current_map
 from floored.model import Document
 
 CIRCLE_VERTICES = 72
+
+LOCAL_CRS_WKT = (
+    'LOCAL_CS["floored local plan (metres)",LOCAL_DATUM["floored local origin",0],'
+    'UNIT["metre",1],AXIS["x",EAST],AXIS["y",NORTH]]'
+)
+"""The local engineering CRS of a plan without georef (WKT 1, which GDAL 2 and 3 read):
+x and y in metres, +y taken as north only nominally, the origin nowhere on Earth."""
+
+
+def parse_georef(text: str) -> dict[str, float]:
+    """``--georef LAT,LON,BEARING`` as a document ``georef`` (FORMAT.md section 1).
+
+    BEARING is degrees clockwise from north to the plan's +y axis (``rotation_deg``).
+    Raises InputError naming the option for anything else than three finite numbers
+    with the latitude in [-90, 90] and the longitude in [-180, 180].
+    """
+    parts = [p.strip() for p in str(text).split(",")]
+    if len(parts) != 3:
+        raise InputError(f"--georef {text!r}: expected LAT,LON,BEARING (three numbers)")
+    try:
+        lat, lon, bearing = (float(p) for p in parts)
+    except ValueError:
+        raise InputError(f"--georef {text!r}: LAT, LON and BEARING must be numbers") from None
+    if not all(math.isfinite(v) for v in (lat, lon, bearing)):
+        raise InputError(f"--georef {text!r}: LAT, LON and BEARING must be finite")
+    if not -90 <= lat <= 90:
+        raise InputError(f"--georef {text!r}: latitude must be within [-90, 90]")
+    if not -180 <= lon <= 180:
+        raise InputError(f"--georef {text!r}: longitude must be within [-180, 180]")
+    return {"origin_lon": lon, "origin_lat": lat, "rotation_deg": bearing}
 
 
 class _Frame:
@@ -123,6 +156,7 @@ def map_feature_collection(doc: Document) -> dict[str, Any]:
         collection["name"] = doc.name
     if doc.georef is None:
         collection["floored:frame"] = "local-m"
+        collection["crs"] = {"type": "name", "properties": {"name": LOCAL_CRS_WKT}}
     collection["features"] = features
     return collection
 
