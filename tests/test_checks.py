@@ -285,6 +285,7 @@ def test_landmark_moves_are_reported_but_never_make_a_plan_worse():
     rows = dict(base_checks(landmark_move_p90=50.0).table_rows())
     assert rows["landmark moves p90 (spreads)"] == "50.00"
 
+
 def test_table_rows_and_compare_table():
     before, after = base_checks(), base_checks(trace_coverage=0.5, unreachable_rooms=2)
     rows = dict(before.table_rows())

@@ -186,7 +186,8 @@ class Session(QObject):
         if lost:
             n = len(lost)
             self.error.emit(
-                f"{n} edit{'s' * (n != 1)} no longer apply to the solved plan: " + "; ".join(lost[:3])
+                f"{n} edit{'s' * (n != 1)} no longer apply to the solved plan: "
+                + "; ".join(lost[:3])
             )
 
     def done_edits(self) -> frozenset[int]:
