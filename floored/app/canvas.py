@@ -28,6 +28,7 @@ from PySide6.QtWidgets import QFrame, QGraphicsView, QRubberBand, QWidget
 
 from floored.app import style
 from floored.app.layers import MapScene
+from floored.app.measure import MeasureTool
 
 MIN_SCALE, MAX_SCALE = 0.2, 4000.0
 """Pixels per metre."""
@@ -70,6 +71,9 @@ class MapCanvas(QGraphicsView):
         self._band = QRubberBand(QRubberBand.Shape.Rectangle, self.viewport())
         self._space = False
         self.scale_bar = ScaleBar(self)
+        self.measure = MeasureTool(scene, self)
+        """The Measure tool: while it is on, the left button measures (see :mod:`measure`)."""
+        self.measure.activeChanged.connect(self._on_measure_active)  # a method: no cycle
         self.update_scene_rect()
 
     # -- geometry
@@ -172,6 +176,12 @@ class MapCanvas(QGraphicsView):
             self.viewport().setCursor(Qt.CursorShape.ClosedHandCursor)
             event.accept()
             return
+        if self.measure.active:  # measuring never selects or moves anything
+            if event.button() == Qt.MouseButton.LeftButton:
+                pixel = event.position().toPoint()
+                self.measure.press(self.mapToScene(pixel), pixel)
+            event.accept()
+            return
         if event.button() == Qt.MouseButton.LeftButton and not self._grabbable(event):
             self._band_from = event.position().toPoint()  # empty canvas: a rubber band
         super().mousePressEvent(event)
@@ -191,6 +201,10 @@ class MapCanvas(QGraphicsView):
             d = now - self._pan_from
             self._pan_from = now
             self.pan_by(d.x(), d.y())
+            event.accept()
+            return
+        if self.measure.active:
+            self.measure.move(p)
             event.accept()
             return
         if self._band_from is not None:
@@ -216,12 +230,29 @@ class MapCanvas(QGraphicsView):
                 return
         if self._pan_from is not None:
             self._pan_from = None
-            self.viewport().setCursor(
-                Qt.CursorShape.OpenHandCursor if self._space else Qt.CursorShape.ArrowCursor
-            )
+            self._restore_cursor()
+            event.accept()
+            return
+        if self.measure.active:
+            if event.button() == Qt.MouseButton.LeftButton:
+                pixel = event.position().toPoint()
+                self.measure.release(self.mapToScene(pixel), pixel)
             event.accept()
             return
         super().mouseReleaseEvent(event)
+
+    def _on_measure_active(self, _on: bool) -> None:
+        self._restore_cursor()
+
+    def _restore_cursor(self) -> None:
+        """The cursor when no button is held: a hand for Space, a cross for measuring."""
+        if self._space:
+            shape = Qt.CursorShape.OpenHandCursor
+        elif self.measure.active:
+            shape = Qt.CursorShape.CrossCursor
+        else:
+            shape = Qt.CursorShape.ArrowCursor
+        self.viewport().setCursor(shape)
 
     def keyPressEvent(self, event: QKeyEvent) -> None:
         if event.key() == Qt.Key.Key_Space and not event.isAutoRepeat():
@@ -237,7 +268,7 @@ class MapCanvas(QGraphicsView):
     def keyReleaseEvent(self, event: QKeyEvent) -> None:
         if event.key() == Qt.Key.Key_Space and not event.isAutoRepeat():
             self._space = False
-            self.viewport().setCursor(Qt.CursorShape.ArrowCursor)
+            self._restore_cursor()
             event.accept()
             return
         super().keyReleaseEvent(event)

@@ -5,7 +5,17 @@ Messages are one line of text, never a traceback.
 
 from __future__ import annotations
 
-from PySide6.QtWidgets import QFileDialog, QMessageBox, QWidget
+from PySide6.QtCore import Qt
+from PySide6.QtWidgets import (
+    QDialog,
+    QDialogButtonBox,
+    QDoubleSpinBox,
+    QFileDialog,
+    QFormLayout,
+    QLabel,
+    QMessageBox,
+    QWidget,
+)
 
 DOCUMENT_FILTER = "floored documents (*.floored.json *.json);;All files (*)"
 
@@ -112,3 +122,84 @@ def save_path(
 def info(parent: QWidget | None, title: str, text: str) -> None:
     """Show a message."""
     QMessageBox.information(parent, title, text)
+
+
+def _spin(suffix: str, limit: float, decimals: int, step: float) -> QDoubleSpinBox:
+    spin = QDoubleSpinBox()
+    spin.setRange(-limit, limit)
+    spin.setDecimals(decimals)
+    spin.setSingleStep(step)
+    spin.setSuffix(suffix)
+    spin.setValue(0.0)
+    spin.setMinimumWidth(130)
+    spin.setAlignment(Qt.AlignmentFlag.AlignRight)
+    return spin
+
+
+class NumberDialog(QDialog):
+    """A small form of spin boxes with OK and Cancel (OK is the default)."""
+
+    def __init__(self, parent: QWidget | None, title: str, note: str):
+        super().__init__(parent)
+        self.setWindowTitle(title)
+        self.form = QFormLayout(self)
+        hint = QLabel(note)
+        hint.setWordWrap(True)
+        self.form.addRow(hint)
+        self.buttons = QDialogButtonBox(
+            QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel
+        )
+        self.buttons.accepted.connect(self.accept)
+        self.buttons.rejected.connect(self.reject)
+
+    def finish(self) -> None:
+        """Add the buttons under the rows added so far."""
+        self.form.addRow(self.buttons)
+
+
+class MoveDialog(NumberDialog):
+    """Edit > Move selection: dx and dy in metres (y up, as the canvas shows it)."""
+
+    def __init__(self, parent: QWidget | None = None):
+        super().__init__(
+            parent, "Move selection", "Move the selected rooms and walls by (metres, y up):"
+        )
+        self.dx = _spin(" m", 10_000.0, 3, 0.1)
+        self.dy = _spin(" m", 10_000.0, 3, 0.1)
+        self.form.addRow("&Δx:", self.dx)
+        self.form.addRow("&Δy:", self.dy)
+        self.finish()
+
+    def values(self) -> tuple[float, float]:
+        return self.dx.value(), self.dy.value()
+
+
+class RotateDialog(NumberDialog):
+    """Edit > Rotate selection: degrees counter-clockwise about the centroid."""
+
+    def __init__(self, parent: QWidget | None = None):
+        super().__init__(
+            parent,
+            "Rotate selection",
+            "Turn the selected rooms and walls about their centroid (positive: counter-clockwise):",
+        )
+        self.angle = _spin("°", 360.0, 2, 1.0)
+        self.form.addRow("&Angle:", self.angle)
+        self.finish()
+
+    def value(self) -> float:
+        return self.angle.value()
+
+
+def ask_move(parent: QWidget | None) -> tuple[float, float] | None:
+    """(dx, dy) in metres to move the selection by, or None (canceled)."""
+    dialog = MoveDialog(parent)
+    dialog.dx.selectAll()
+    return dialog.values() if dialog.exec() == QDialog.DialogCode.Accepted else None
+
+
+def ask_rotate(parent: QWidget | None) -> float | None:
+    """Degrees counter-clockwise to turn the selection by, or None (canceled)."""
+    dialog = RotateDialog(parent)
+    dialog.angle.selectAll()
+    return dialog.value() if dialog.exec() == QDialog.DialogCode.Accepted else None

@@ -2,10 +2,15 @@
 
 from __future__ import annotations
 
+import math
+
+from shapely.geometry import LineString
+
 from floored.app import edits
 from floored.app.layers import MapScene
 from floored.app.session import Session
-from floored.commands import Command
+from floored.commands import Command, MacroCommand
+from floored.geometry import ring_polygon
 
 MIN_MOVE = 1e-6
 """Metres; a drag shorter than this changes nothing and makes no undo step."""
@@ -44,3 +49,78 @@ class Editor:
         kind, ident = selected
         command = edits.delete_room(ident) if kind == "room" else edits.delete_wall(ident)
         return self._push(command)
+
+    def _one_step(self, text: str, commands: list[Command]) -> bool:
+        """Push one command as it is, several as one undo step."""
+        if not commands:
+            return False
+        return self._push(commands[0] if len(commands) == 1 else MacroCommand(text, commands))
+
+    def move_selected(self, dx: float, dy: float) -> bool:
+        """Translate every selected room and wall by (dx, dy) metres, as one undo step;
+        False when nothing is selected or the move is nil."""
+        selected = self.scene.selected_elements()
+        if not selected or abs(dx) + abs(dy) <= MIN_MOVE:
+            return False
+        commands = [
+            edits.move_room(ident, dx, dy) if kind == "room" else edits.move_wall(ident, dx, dy)
+            for kind, ident in selected
+        ]
+        return self._one_step(
+            f"Move {len(commands)} elements by ({dx:+.2f}, {dy:+.2f}) m", commands
+        )
+
+    def selection_centroid(self) -> tuple[float, float] | None:
+        """The centroid of the selection: of the selected rooms' areas, or, with walls
+        only, of the walls' lengths; None when nothing is selected."""
+        selected = self.scene.selected_elements()
+        fmap = self.session.current_map()
+        rooms = {r.id: r for r in fmap.rooms}
+        walls = {w.id: w for w in fmap.walls}
+        weighted: list[tuple[float, float, float]] = []
+        for kind, ident in selected:
+            if kind == "room" and ident in rooms:
+                poly = ring_polygon(rooms[ident].polygon)
+                c = poly.centroid
+                weighted.append((poly.area, c.x, c.y))
+        if not weighted:
+            for kind, ident in selected:
+                if kind == "wall" and ident in walls:
+                    line = LineString([walls[ident].a, walls[ident].b])
+                    c = line.centroid
+                    weighted.append((line.length, c.x, c.y))
+        total = sum(w for w, _, _ in weighted)
+        if not weighted or total <= 0:
+            return None
+        return (
+            sum(w * x for w, x, _ in weighted) / total,
+            sum(w * y for w, _, y in weighted) / total,
+        )
+
+    def rotate_selected(self, degrees: float) -> bool:
+        """Turn every selected room and wall by ``degrees`` counter-clockwise about the
+        selection's centroid, as one undo step; False when nothing turns."""
+        centre = self.selection_centroid()
+        if centre is None or abs(degrees) < 1e-9:
+            return False
+        cx, cy = centre
+        angle = math.radians(degrees)
+        c, s = math.cos(angle), math.sin(angle)
+        walls = {w.id: w for w in self.session.current_map().walls}
+        commands: list[Command] = []
+        for kind, ident in self.scene.selected_elements():
+            if kind == "room":
+                commands.append(edits.rotate_room(ident, angle, cx, cy))
+            elif ident in walls:
+                for end in ("a", "b"):
+                    x, y = getattr(walls[ident], end)
+                    commands.append(
+                        edits.move_wall_end(
+                            ident,
+                            end,
+                            cx + c * (x - cx) - s * (y - cy),
+                            cy + s * (x - cx) + c * (y - cy),
+                        )
+                    )
+        text = f"Rotate the selection by {degrees:+.1f}° about ({cx:.2f}, {cy:.2f})"
+        return self._one_step(text, commands)

@@ -92,6 +92,16 @@ def _draw_before_after(p: QPainter) -> None:
     p.drawLine(QPointF(12, 3), QPointF(12, 21))
 
 
+def _draw_measure(p: QPainter) -> None:
+    p.save()
+    p.translate(12, 12)
+    p.rotate(-35)
+    p.drawRoundedRect(QRectF(-10, -3.5, 20, 7), 1, 1)
+    for i, x in enumerate(range(-7, 8, 3)):
+        p.drawLine(QPointF(x, -3.5), QPointF(x, -0.5 if i % 2 else 0.5))
+    p.restore()
+
+
 DRAWERS: dict[str, Callable[[QPainter], None]] = {
     "open": _draw_open,
     "save": _draw_save,
@@ -105,6 +115,7 @@ DRAWERS: dict[str, Callable[[QPainter], None]] = {
     "accept": _draw_accept,
     "reject": _draw_reject,
     "before-after": _draw_before_after,
+    "measure": _draw_measure,
 }
 
 

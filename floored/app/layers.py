@@ -313,6 +313,12 @@ class MapScene(QGraphicsScene):
                 return ("wall", item.wall_id)
         return None
 
+    def selected_elements(self) -> list[tuple[str, str]]:
+        """("room" | "wall", id) of every selected map element, rooms first."""
+        rooms = [("room", i.room_id) for i in self.selectedItems() if isinstance(i, RoomItem)]
+        walls = [("wall", i.wall_id) for i in self.selectedItems() if isinstance(i, WallItem)]
+        return sorted(rooms) + sorted(walls)
+
     def select_element(self, kind: str, ident: str) -> bool:
         """Select the room or wall with this id; False when there is none."""
         self.clearSelection()

@@ -256,6 +256,8 @@ class MainWindow(QMainWindow):
             lambda ppm: self.zoom_label.setText(f"{ppm:.1f} px/m  ·  1:{_ratio(ppm)}")
         )
         self.scene.selectionChanged.connect(self._on_selection)
+        self.canvas.measure.activeChanged.connect(self._on_measure_active)
+        self.canvas.measure.measured.connect(self.statusBar().showMessage)
         self.layers_panel.visibilityChanged.connect(self._on_layer_visibility)
         self.cues_panel.runRequested.connect(self.run_cues)
         self.cues_panel.cancelRequested.connect(self.runner.cancel)
@@ -394,6 +396,7 @@ class MainWindow(QMainWindow):
         self.scene.set_problem(None)
         self.validator.request(now=True)
         self.selection_label.setText("")
+        self.canvas.measure.clear()
         self.scene.set_data(doc)
         self._refresh_map()
         self.canvas.update_scene_rect()
@@ -518,6 +521,8 @@ class MainWindow(QMainWindow):
 
     def _on_selection(self) -> None:
         selected = self.scene.selected_element()
+        for action in (self.act_move_selection, self.act_rotate_selection):
+            action.setEnabled(selected is not None)
         if selected is None:
             self.selection_label.setText("")
             return
@@ -718,6 +723,50 @@ class MainWindow(QMainWindow):
         return False
 
     # ------------------------------------------------------------------ editing
+
+    def move_selection(self) -> bool:
+        """Edit > Move selection: move the selected rooms and walls by a typed (dx, dy)."""
+        if not self.scene.selected_elements():
+            self.status("Select a room or a wall to move")
+            return False
+        answer = dialogs.ask_move(self)
+        if answer is None:
+            return False
+        dx, dy = answer
+        done = self.editor.move_selected(dx, dy)
+        if done:
+            self.status(f"Moved the selection by ({dx:+.3f}, {dy:+.3f}) m")
+        return done
+
+    def rotate_selection(self) -> bool:
+        """Edit > Rotate selection: turn the selected rooms and walls by typed degrees
+        (counter-clockwise) about their centroid."""
+        if not self.scene.selected_elements():
+            self.status("Select a room or a wall to rotate")
+            return False
+        degrees = dialogs.ask_rotate(self)
+        if degrees is None:
+            return False
+        done = self.editor.rotate_selected(degrees)
+        if done:
+            self.status(f"Rotated the selection by {degrees:+.2f}° about its centroid")
+        return done
+
+    def escape(self) -> None:
+        """Esc: leave the Measure tool, or else select nothing."""
+        if self.canvas.measure.active:
+            self.canvas.measure.set_active(False)
+        else:
+            self.scene.clearSelection()
+
+    def _on_measure_active(self, on: bool) -> None:
+        if on:
+            self.statusBar().showMessage(
+                "Measure: click the start and the end (or drag); a third click starts "
+                "anew; Esc leaves"
+            )
+        else:
+            self.statusBar().clearMessage()
 
     def delete_selected(self) -> None:
         if self.show_before:

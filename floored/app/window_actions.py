@@ -31,6 +31,8 @@ SHORTCUTS = (
     ("B", "before / after"),
     ("Drag a room", "move it; grips move a vertex; the round grip rotates"),
     ("Delete", "delete the selected room or wall"),
+    ("M", "measure: click two points (or drag) for the distance and angle; Esc leaves"),
+    ("Edit > Move / Rotate selection…", "type a move (m) or a turn (degrees)"),
     ("Drag on empty canvas", "select the proposals it touches (Shift adds); A / R act on all"),
     ("Ctrl+Z / Ctrl+Shift+Z", "undo / redo"),
     ("Alt+Shift+V", "show or hide the validator (selecting a problem frames it)"),
@@ -87,7 +89,29 @@ def build_actions(w: MainWindow) -> None:
         QKeySequence.StandardKey.Delete,
         tip="Delete the selected room or wall",
     )
-    w.act_deselect = a("Select &none", w.scene.clearSelection, QKeySequence("Esc"))
+    w.act_deselect = a("Select &none", w.escape, QKeySequence("Esc"))
+    w.act_move_selection = a(
+        "&Move selection…",
+        w.move_selection,
+        tip="Move the selected rooms and walls by a typed distance",
+    )
+    w.act_rotate_selection = a(
+        "R&otate selection…",
+        w.rotate_selection,
+        tip="Turn the selected rooms and walls by a typed angle about their centroid",
+    )
+    for action in (w.act_move_selection, w.act_rotate_selection):
+        action.setEnabled(False)  # until something is selected
+    w.act_measure = a(
+        "&Measure",
+        w.canvas.setFocus,  # the check state turns the tool on and off (below)
+        QKeySequence("M"),
+        "measure",
+        tip="Measure the distance and angle between two points (Esc leaves)",
+    )
+    w.act_measure.setCheckable(True)
+    w.act_measure.toggled.connect(w.canvas.measure.set_active)
+    w.canvas.measure.activeChanged.connect(w.act_measure.setChecked)
     w.act_fit = a(
         "&Fit floor",
         w.fit,
@@ -170,7 +194,7 @@ def build_actions(w: MainWindow) -> None:
 
 
 def build_menus(w: MainWindow) -> None:
-    """File, Edit, View, Review, Plugins and Help."""
+    """File, Edit, View, Review, Tools, Plugins and Help."""
     bar = w.menuBar()
     m = bar.addMenu("&File")
     m.addActions([w.act_open, w.act_sample])
@@ -186,6 +210,8 @@ def build_menus(w: MainWindow) -> None:
     m.addActions([w.act_undo, w.act_redo])
     m.addSeparator()
     m.addActions([w.act_delete, w.act_deselect])
+    m.addSeparator()
+    m.addActions([w.act_move_selection, w.act_rotate_selection])
     m = bar.addMenu("&View")
     m.addActions([w.act_fit, w.act_zoom_in, w.act_zoom_out])
     m.addSeparator()
@@ -201,6 +227,8 @@ def build_menus(w: MainWindow) -> None:
     m.addActions([w.act_accept, w.act_reject, w.act_accept_all])
     m.addSeparator()
     m.addActions([w.act_next, w.act_previous])
+    m = bar.addMenu("&Tools")
+    m.addAction(w.act_measure)
     m = bar.addMenu("&Plugins")
     m.addAction(w.act_plugins)
     m = bar.addMenu("&Help")
@@ -220,7 +248,7 @@ def build_toolbar(w: MainWindow) -> None:
     bar.addSeparator()
     bar.addActions([w.act_undo, w.act_redo])
     bar.addSeparator()
-    bar.addActions([w.act_fit, w.act_zoom_in, w.act_zoom_out])
+    bar.addActions([w.act_fit, w.act_zoom_in, w.act_zoom_out, w.act_measure])
     bar.addSeparator()
     w.act_before.setText("Before")
     w.act_after.setText("After")

@@ -150,6 +150,10 @@ class DialogRecorder:
         self.despite_errors: list[tuple[str, list[str]]] = []
         """(action, error messages) of every "Save anyway" / "Export anyway" question."""
         self.asked: list[str] = []
+        self.move_answer: tuple[float, float] | None = None
+        """What the Move selection dialog returns ((dx, dy) metres; None: canceled)."""
+        self.rotate_answer: float | None = None
+        """What the Rotate selection dialog returns (degrees; None: canceled)."""
 
     def install(self, monkeypatch) -> None:
         monkeypatch.setattr(
@@ -162,6 +166,16 @@ class DialogRecorder:
         monkeypatch.setattr(dialogs, "save_path", lambda *_a: self.save_path_answer)
         monkeypatch.setattr(dialogs, "confirm", self._confirm)
         monkeypatch.setattr(dialogs, "ask_despite_errors", self._despite_errors)
+        monkeypatch.setattr(dialogs, "ask_move", self._ask_move)
+        monkeypatch.setattr(dialogs, "ask_rotate", self._ask_rotate)
+
+    def _ask_move(self, _parent):
+        self.asked.append("move")
+        return self.move_answer
+
+    def _ask_rotate(self, _parent):
+        self.asked.append("rotate")
+        return self.rotate_answer
 
     def _despite_errors(self, _parent, action, errors):
         self.despite_errors.append((action, list(errors)))
