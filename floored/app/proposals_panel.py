@@ -26,6 +26,7 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
+from floored.app.style import details_label
 from floored.cues.api import Proposal
 
 ROLE = Qt.ItemDataRole.UserRole
@@ -88,16 +89,7 @@ class ProposalsPanel(QWidget):
         self.tree.currentItemChanged.connect(self._current_changed)
         self.tree.itemSelectionChanged.connect(self._selection_changed)
         layout.addWidget(self.tree, 1)
-        self.details = QLabel("")
-        self.details.setObjectName("proposal_details")
-        self.details.setWordWrap(True)
-        self.details.setTextFormat(Qt.TextFormat.RichText)
-        self.details.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
-        self.details.setStyleSheet(
-            "QLabel { background: #f6f6f4; border: 1px solid #ddd; "
-            "border-radius: 3px; padding: 4px; }"
-        )
-        self.details.setMinimumHeight(52)
+        self.details = details_label("proposal_details", 52)
         layout.addWidget(self.details)
 
         row = QHBoxLayout()

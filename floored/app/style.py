@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 from PySide6.QtCore import Qt
 from PySide6.QtGui import QBrush, QColor, QPen
+from PySide6.QtWidgets import QLabel
 
 
 @dataclass(frozen=True)
@@ -116,3 +117,18 @@ PROBLEM_COLOURS = {"error": rgba(200, 30, 45), "warning": rgba(200, 130, 0)}
 Z_HIGHLIGHT = 90
 Z_PROBLEM = 91
 Z_HANDLES = 95
+
+
+def details_label(object_name: str, min_height: int) -> QLabel:
+    """The boxed, selectable rich-text pane under a list that shows its current item
+    whole (the proposals' and the validator's)."""
+    label = QLabel("")
+    label.setObjectName(object_name)
+    label.setWordWrap(True)
+    label.setTextFormat(Qt.TextFormat.RichText)
+    label.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
+    label.setStyleSheet(
+        "QLabel { background: #f6f6f4; border: 1px solid #ddd; border-radius: 3px; padding: 4px; }"
+    )
+    label.setMinimumHeight(min_height)
+    return label

@@ -30,6 +30,7 @@ from PySide6.QtWidgets import (
 )
 
 from floored.app.session import Session
+from floored.app.style import details_label
 from floored.app.workers import Pool, Task
 from floored.checks import ERROR, WARNING, Problem, check_plan
 from floored.model import Document
@@ -246,16 +247,7 @@ class ValidatorPanel(QWidget):
         self.clean.setStyleSheet("color: #777; padding: 6px 2px;")
         self.clean.hide()
         layout.addWidget(self.clean, 1)
-        self.details = QLabel("")
-        self.details.setObjectName("problem_details")
-        self.details.setWordWrap(True)
-        self.details.setTextFormat(Qt.TextFormat.RichText)
-        self.details.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
-        self.details.setStyleSheet(
-            "QLabel { background: #f6f6f4; border: 1px solid #ddd; "
-            "border-radius: 3px; padding: 4px; }"
-        )
-        self.details.setMinimumHeight(40)
+        self.details = details_label("problem_details", 40)
         layout.addWidget(self.details)
         row = QHBoxLayout()
         self.status = QLabel("")
