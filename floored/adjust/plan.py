@@ -64,8 +64,17 @@ def warp_free_points(sol: Solution, net: HallwayNetwork, points: np.ndarray) -> 
     return warp_points(b, points, net.nodes, sol.rotation, sol.translation)[0]
 
 
+def warped_walks(doc: Document, net: HallwayNetwork, sol: Solution) -> dict[int, np.ndarray]:
+    """Every hallway walk (by its index in the document's traces) through the warp."""
+    return {
+        k: warp_free_points(sol, net, t.points)
+        for k, t in enumerate(doc.traces)
+        if t.kind == "hallway" and len(t.points) >= 2
+    }
+
+
 def walk_shifts(
-    doc: Document, net: HallwayNetwork, sol: Solution
+    doc: Document, net: HallwayNetwork, sol: Solution, warped: dict[int, np.ndarray]
 ) -> dict[str, list[tuple[int, float, float]]]:
     """How each walk is moved across the straight hallways it walks, after the warp.
 
@@ -76,15 +85,12 @@ def walk_shifts(
     hallway's walls: a per-walk correction, as pose-graph SLAM makes per pose. Keys per
     trace id: (point index, dx, dy) at each run's first and last point (zero for runs
     that stay); between them and beyond, the shift is interpolated in point index
-    (:func:`shifted`), so the walk stays one line."""
-    warped: dict[int, np.ndarray] = {}
+    (:func:`shifted`), so the walk stays one line. ``warped``: :func:`warped_walks`."""
     keys: dict[int, list[tuple[int, float, float]]] = {}
     moved_any: set[int] = set()
     for seg in net.segments:
         h = sol.hallways.get(seg.id)
         for ti, i, j in seg.runs:
-            if ti not in warped:
-                warped[ti] = warp_free_points(sol, net, doc.traces[ti].points)
             d = np.zeros(2)
             if h is not None:
                 off = float(np.median((warped[ti][i : j + 1] - h.origin()) @ h.normal()))
@@ -191,6 +197,7 @@ def _hallways(
     net: HallwayNetwork,
     sol: Solution,
     walks: dict[str, list[tuple[int, float, float]]],
+    warped: dict[int, np.ndarray],
 ) -> tuple[list[Hallway], list[Wall]]:
     hallways, walls = [], []
     rects = []
@@ -228,7 +235,7 @@ def _hallways(
                 width=float(h.width),
             )
         )
-    hallways += _walked_rest(doc, net, sol, union(rects), walks)
+    hallways += _walked_rest(doc, net, sol, union(rects), walks, warped)
     return hallways, walls
 
 
@@ -238,18 +245,18 @@ def _walked_rest(
     sol: Solution,
     covered: shapely.Geometry,
     walks: dict[str, list[tuple[int, float, float]]],
+    warped: dict[int, np.ndarray],
 ) -> list[Hallway]:
-    """Walked hallway area outside every straight hallway, kept as walked (warped, and
-    moved by ``walks``)."""
+    """Walked hallway area outside every straight hallway, kept as walked (``warped``,
+    and moved by ``walks``)."""
     pieces = []
     half = 0.5 * net.width
     prepared = covered.buffer(0.05) if not covered.is_empty else covered
     if not prepared.is_empty:
         shapely.prepare(prepared)
-    for t in doc.traces:
-        if t.kind != "hallway" or len(t.points) < 2:
-            continue
-        p = shifted(warp_free_points(sol, net, t.points), walks.get(t.id))
+    for k, warped_points in sorted(warped.items()):
+        t = doc.traces[k]
+        p = shifted(warped_points, walks.get(t.id))
         out = (
             ~shapely.contains_xy(prepared, p[:, 0], p[:, 1])
             if not prepared.is_empty
@@ -442,8 +449,9 @@ def build_plan(
     from floored.structure.room_set import arrange_rooms
 
     landmarks = _landmarks(doc, net, sol)
-    walks = walk_shifts(doc, net, sol)
-    hallways, walls = _hallways(doc, net, sol, walks)
+    warped = warped_walks(doc, net, sol)  # once: the shifts and the walked rest use them
+    walks = walk_shifts(doc, net, sol, warped)
+    hallways, walls = _hallways(doc, net, sol, walks, warped)
     held = {lid for w in walls for lid in w.landmarks}
     for e in landmarks:  # a landmark on no solved wall keeps a wall of its own
         if e.id in held:

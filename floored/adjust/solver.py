@@ -129,10 +129,6 @@ class Solution:
     cost: float = 0.0
     ignored: list[str] = field(default_factory=list)
 
-    def walls_held(self) -> set[str]:
-        """Ids of the landmarks held on a solved wall's line."""
-        return {lid for lid, key in self.wall_of.items() if key in self.walls}
-
 
 def _wrap(a: np.ndarray) -> np.ndarray:
     return angle_diff_pi(a, 0.0)

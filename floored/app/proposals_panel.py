@@ -26,6 +26,7 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
+from floored.app.leaf_steps import LeafSteps
 from floored.app.style import details_label
 from floored.cues.api import Proposal
 
@@ -49,7 +50,7 @@ def _kind_title(kind: str) -> str:
     return kind.replace("_", " ").strip().capitalize() or "Other"
 
 
-class ProposalsPanel(QWidget):
+class ProposalsPanel(LeafSteps, QWidget):
     """Proposals of the last run of each cue, with their review state."""
 
     selected = Signal(object)
@@ -336,22 +337,6 @@ class ProposalsPanel(QWidget):
             f"<span style='color:#888'>on {html.escape(', '.join(p.objects))}</span>"
             + (f"<br><span style='color:{colour}'>{STALE_HINT}</span>" if state == "stale" else "")
         )
-
-    def _index(self) -> int:
-        item = self.tree.currentItem()
-        return self._leaves.index(item) if item in self._leaves else -1
-
-    def next(self) -> None:
-        """Select the next proposal (the first when none is selected)."""
-        if self._leaves:
-            i = self._index()
-            self.tree.setCurrentItem(self._leaves[min(i + 1, len(self._leaves) - 1)])
-
-    def previous(self) -> None:
-        """Select the previous proposal."""
-        if self._leaves:
-            i = self._index()
-            self.tree.setCurrentItem(self._leaves[max(i - 1, 0)])
 
     def next_pending(self) -> None:
         """Move on to the next proposal still to review, after the current one."""

@@ -29,6 +29,7 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
+from floored.app.leaf_steps import LeafSteps
 from floored.app.session import Session
 from floored.app.style import details_label
 from floored.app.workers import Pool, Task
@@ -205,7 +206,7 @@ class Validator(QObject):
         self.validated.emit(result)
 
 
-class ValidatorPanel(QWidget):
+class ValidatorPanel(LeafSteps, QWidget):
     """Problems of the current plan: errors and warnings, by kind, with counts."""
 
     selected = Signal(object)
@@ -366,21 +367,6 @@ class ValidatorPanel(QWidget):
                 self.tree.setCurrentItem(leaf)
                 return True
         return False
-
-    def next(self) -> None:
-        """Select the next problem (the first when none is)."""
-        if self._leaves:
-            i = self._index()
-            self.tree.setCurrentItem(self._leaves[min(i + 1, len(self._leaves) - 1)])
-
-    def previous(self) -> None:
-        """Select the previous problem."""
-        if self._leaves:
-            self.tree.setCurrentItem(self._leaves[max(self._index() - 1, 0)])
-
-    def _index(self) -> int:
-        item = self.tree.currentItem()
-        return self._leaves.index(item) if item in self._leaves else -1
 
     def _current_changed(self, item: QTreeWidgetItem | None, _old: object) -> None:
         p = item.data(0, ROLE) if item is not None else None

@@ -1,0 +1,27 @@
+"""Stepping through the leaves of a grouped tree list (proposals, validator problems)."""
+
+from __future__ import annotations
+
+from PySide6.QtWidgets import QTreeWidget, QTreeWidgetItem
+
+
+class LeafSteps:
+    """``next``/``previous`` over ``self._leaves`` of ``self.tree``, in list order; the
+    first (last) leaf when none is current. A mixin for the panels that have both."""
+
+    tree: QTreeWidget
+    _leaves: list[QTreeWidgetItem]
+
+    def _index(self) -> int:
+        item = self.tree.currentItem()
+        return self._leaves.index(item) if item in self._leaves else -1
+
+    def next(self) -> None:
+        """Select the next leaf (the first when none is selected)."""
+        if self._leaves:
+            self.tree.setCurrentItem(self._leaves[min(self._index() + 1, len(self._leaves) - 1)])
+
+    def previous(self) -> None:
+        """Select the previous leaf."""
+        if self._leaves:
+            self.tree.setCurrentItem(self._leaves[max(self._index() - 1, 0)])
