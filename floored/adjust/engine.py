@@ -19,6 +19,7 @@ from floored.adjust.solver import Solution, solve
 from floored.commands import Command, MapCommand
 from floored.mapping import build_uncorrected_map
 from floored.model import Document, FloorMap
+from floored.model.attributes import carry_room_attributes
 
 
 def network_of(doc: Document) -> HallwayNetwork:
@@ -81,9 +82,12 @@ def solve_document(doc: Document, constraints: list[Constraint] | None = None) -
     constraints = accepted_constraints(doc) if constraints is None else constraints
     net = network_of(doc)
     if not constraints or len(net.nodes) == 0:
-        return Solved(build_uncorrected_map(doc), None, [])
+        plan = build_uncorrected_map(doc)
+        carry_room_attributes(doc.map, plan)
+        return Solved(plan, None, [])
     sol = _solution(doc, net, constraints)
     plan, notes = build_plan(doc, net, sol, constraints)
+    carry_room_attributes(doc.map, plan)  # a room's name and use outlive the solve
     return Solved(plan, sol, notes)
 
 
