@@ -18,7 +18,8 @@ from __future__ import annotations
 
 import numpy as np
 import shapely
-from shapely.geometry import LineString, Polygon
+from shapely.geometry import LineString, Point, Polygon
+from shapely.ops import nearest_points
 
 from floored.adjust.constraints import Angle, Constraint, RoomShape
 from floored.adjust.deformation import bind_nearest, stack, warp_points
@@ -28,7 +29,7 @@ from floored.geometry import exterior_ring, polygon_parts, ring_polygon, room_po
 from floored.mapping.uncorrected import SIMPLIFY, best_estimates, room_walks
 from floored.model import Corner, Document, FloorMap, Hallway, LandmarkEstimate, Room, Wall
 from floored.structure.lines import angle_diff_pi
-from floored.structure.rooms import place_room
+from floored.structure.rooms import DOOR_REACH_M, entered, place_room
 from floored.structure.shapes import ShapeFit
 
 SPILL_M = 1.0
@@ -49,6 +50,15 @@ DOOR_SNAP_STEP_M = 0.05
 """... found to this step ..."""
 DOOR_RAY_DEG = 60.0
 """... in a direction at most this far from the way into its room."""
+DOOR_TO_ROOM_M = 4.0
+"""A door left this far or less from its trimmed room moves onto the room's side that
+meets the hallways (see :func:`_doors_onto_rooms`): about the door estimates' own error
+on the roughest simulated floors (grid: up to 3.6 m)."""
+ENTRY_OVERLAP = 0.1
+"""A room placed again to give it a way in may overlap the other rooms by this share of
+its area at most (the arrangement then cuts the overlap between them)."""
+DOOR_MEET_M = 0.05
+"""Where a room's outline comes this close to the hallway area, the two meet."""
 
 
 def landmark_evidence(doc: Document) -> dict[str, LandmarkEvidence]:
@@ -351,6 +361,22 @@ def door_on_edge(
     return pts[best, exits[best]] if exits[best] < len(steps) else door_xy
 
 
+def door_to_hallway(door_xy: np.ndarray, hallways: shapely.Geometry) -> np.ndarray:
+    """A door estimate outside the hallways, farther than ``DOOR_REACH_M`` from them but
+    at most ``DOOR_TO_ROOM_M``, moves to the nearest point of their edge: a door that no
+    hallway wall holds (its landmark bound to no solved wall) would leave its room
+    placed off the hallways with no way in. :func:`_rooms` takes it only where the room
+    placed there keeps a way in."""
+    if hallways.is_empty:
+        return door_xy
+    here = Point(float(door_xy[0]), float(door_xy[1]))
+    gap = hallways.distance(here)
+    if gap <= DOOR_REACH_M or gap > DOOR_TO_ROOM_M:
+        return door_xy
+    _, to = nearest_points(here, hallways.boundary)
+    return np.array([to.x, to.y])
+
+
 def _rotated(v: np.ndarray, angle: float) -> np.ndarray:
     c, s = np.cos(angle), np.sin(angle)
     return np.array([c * v[0] - s * v[1], s * v[0] + c * v[1]])
@@ -372,9 +398,11 @@ def _placed(
     turn: float,
     door_xy: np.ndarray,
     hallways: shapely.Geometry,
+    others: shapely.Geometry | None = None,
 ) -> Room | None:
     """A room at a door place: its accepted shape ``c``, or else its walk ``pts`` as
-    walked, turned with its door's wall by ``turn``."""
+    walked, turned with its door's wall by ``turn``. With ``others`` (the other rooms'
+    area), the second try for a room that the first left with no way in."""
     if c is not None:
         fit = ShapeFit(c.shape, np.asarray(c.ring), 0.0, 0.0, c.center, c.radius, c.angle_deg)
         return place_room(
@@ -386,14 +414,32 @@ def _placed(
             turn,
             door.phi,
             hallways,
-            Polygon(),
+            Polygon() if others is None else others,
             c.inset,
+            need_entry=others is not None,
         ).room
-    ca, sa = np.cos(turn), np.sin(turn)
+    # A walked outline as walked, turned with its wall. On the second try (``others``
+    # given: the other rooms' area) the quarter turn about the door that keeps it a way
+    # in, with the least overlap of hallways and rooms, as place_room does.
     rel = pts - pts[0]
-    moved = np.column_stack([ca * rel[:, 0] - sa * rel[:, 1], sa * rel[:, 0] + ca * rel[:, 1]])
-    parts = polygon_parts(ring_polygon(moved + door_xy).simplify(SIMPLIFY))
-    return Room(room_id, exterior_ring(parts[0]), "polygon", door.id) if parts else None
+    best: tuple | None = None
+    for k in range(4 if others is not None else 1):
+        angle = turn + k * np.pi / 2
+        ca, sa = np.cos(angle), np.sin(angle)
+        moved = np.column_stack([ca * rel[:, 0] - sa * rel[:, 1], sa * rel[:, 0] + ca * rel[:, 1]])
+        parts = polygon_parts(ring_polygon(moved + door_xy).simplify(SIMPLIFY))
+        if not parts:
+            return None
+        poly = parts[0]
+        if others is None:
+            return Room(room_id, exterior_ring(poly), "polygon", door.id)
+        in_hall = poly.intersection(hallways).area if not hallways.is_empty else 0.0
+        in_rooms = poly.intersection(others).area if not others.is_empty else 0.0
+        key = (not entered(poly, hallways, door_xy, in_hall), round(in_hall + in_rooms, 3), k)
+        if best is None or key < best[0]:
+            best = (key, poly)
+    assert best is not None
+    return Room(room_id, exterior_ring(best[1]), "polygon", door.id)
 
 
 def _rooms(
@@ -410,6 +456,7 @@ def _rooms(
     shapes = {c.room: c for c in constraints if isinstance(c, RoomShape)}
     walks = room_walks(doc)
     rooms = []
+    tries: list[tuple] = []
     moved_doors: dict[str, np.ndarray] = {}
     shapely.prepare(hallways)
     for room_id in sorted(walks):
@@ -436,7 +483,72 @@ def _rooms(
                 moved_doors[door.id] = edge
         if room is not None:
             rooms.append(room)
-    return rooms, moved_doors
+            tries.append((room_id, c, pts, door, turn, moved_doors.get(door.id, here)))
+    return _entries(rooms, tries, hallways, moved_doors), moved_doors
+
+
+def _entries(
+    rooms: list[Room], tries: list[tuple], hallways: shapely.Geometry, moved_doors: dict
+) -> list[Room]:
+    """The second try for every room placed with no way in (it lies across a hallway
+    from its door, or its door is off the hallways: :func:`door_to_hallway`): placed
+    again against the hallways *and the other rooms*, it takes the new place only where
+    that gives it a way in and overlaps the other rooms by at most ``ENTRY_OVERLAP`` of
+    its area, so that a room made reachable never takes its neighbours' area (measured
+    on the 30 bench floors: flipping without looking at the neighbours left 8 more rooms
+    out and cost 0.7 points of whole-map F)."""
+    polys = [room_polygon(r) for r in rooms]
+    tree = shapely.STRtree(polys)
+    for k, (room_id, c, pts, door, turn, here) in enumerate(tries):
+        if entered(polys[k], hallways, here):
+            continue
+        # The rooms it may reach, turned about its door (or moved to a hallway's edge).
+        reach = float(np.hypot(*(np.asarray(polys[k].exterior.coords) - here).T).max())
+        near = tree.query(Point(here).buffer(reach + DOOR_TO_ROOM_M))
+        others = union(polys[j] for j in near if j != k)
+        place = door_to_hallway(here, hallways)
+        again = _placed(room_id, c, pts, door, turn, place, hallways, others)
+        if again is None:
+            continue
+        poly = room_polygon(again)
+        if not entered(poly, hallways, place):
+            continue
+        if not others.is_empty and poly.intersection(others).area > ENTRY_OVERLAP * poly.area:
+            continue
+        rooms[k], polys[k] = again, poly
+        if place is not here:
+            moved_doors[door.id] = place
+    return rooms
+
+
+def _doors_onto_rooms(
+    landmarks: list[LandmarkEstimate], rooms: list[Room], hallways: shapely.Geometry
+) -> None:
+    """A door whose room the arrangement trimmed away from it (the hallway area cut the
+    room's door side off) moves to the nearest place where its room meets the hallways,
+    at most ``DOOR_TO_ROOM_M`` away: a door is in the wall between its room and a
+    hallway, and a room with no way in is the worse error. Doors already within reach
+    of both, and rooms that meet no hallway, are left as they are (the validator reports
+    those)."""
+    if hallways.is_empty:
+        return
+    est = {e.id: e for e in landmarks}
+    grown = None
+    for room in rooms:
+        door = est.get(room.door or "")
+        if door is None:
+            continue
+        poly = room_polygon(room)
+        here = Point(door.x, door.y)
+        if poly.distance(here) <= DOOR_REACH_M and hallways.distance(here) <= DOOR_REACH_M:
+            continue
+        grown = hallways.buffer(DOOR_MEET_M) if grown is None else grown
+        meet = poly.boundary.intersection(grown)
+        if meet.is_empty:
+            continue
+        _, to = nearest_points(here, meet)
+        if here.distance(to) <= DOOR_TO_ROOM_M:
+            door.x, door.y = float(to.x), float(to.y)
 
 
 def build_plan(
@@ -469,6 +581,7 @@ def build_plan(
             e.x, e.y = float(moved_doors[e.id][0]), float(moved_doors[e.id][1])
     doors = {e.id: (e.x, e.y) for e in landmarks}
     arranged = arrange_rooms(rooms, hall_area, doors=doors)
+    _doors_onto_rooms(landmarks, arranged.rooms, hall_area)
     plan = FloorMap(
         walls=walls,
         hallways=hallways,

@@ -23,6 +23,14 @@ from floored.structure.shapes import ShapeFit
 
 FLIP_OVERLAP = 0.25
 """Share of a placed room lying in hallways above which other turns are tried."""
+DOOR_REACH_M = 0.6
+"""A room is entered through its door when the part of it left outside the hallways
+comes this close to the door point (as :mod:`floored.checks` and the room arrangement
+count it)."""
+REACHABLE_KEEP = 0.5
+"""...and that part holds at least this share of the room: the arrangement keeps only
+the piece at the door, so a room whose door side the hallways cut off to a sliver is
+as good as unreachable."""
 
 
 @dataclass
@@ -58,6 +66,7 @@ def place_room(
     hallways: BaseGeometry,
     rooms: BaseGeometry,
     inset: float,
+    need_entry: bool = False,
 ) -> Placement:
     """Move and turn a fitted room onto its door.
 
@@ -71,6 +80,13 @@ def place_room(
     may rightly reach close to a hallway it does not open onto); then, of it and the
     three quarter turns from it, the one with the least overlap with the hallways, then
     with the other rooms, wins (the paper's rule), ties going to the smaller turn.
+
+    Beyond the paper, with ``need_entry`` (the second try for a room that the first left
+    with no way in), a turn that leaves the room no way in (:func:`entered`: the hallway
+    area cuts the door's side off, so the room lies across a hallway from its door)
+    loses to every turn that keeps one, and the least overlap with hallways and rooms
+    together decides among them: a wrongly turned room flips to its door's side instead
+    of being trimmed to its far half, away from its door.
     """
     outline = grown_outline(fit, inset)
     on_outline = outline.exterior.interpolate(outline.exterior.project(Point(door_point)))
@@ -90,21 +106,19 @@ def place_room(
         )
         in_hall = moved.intersection(hallways).area if not hallways.is_empty else 0.0
         in_rooms = moved.intersection(rooms).area if not rooms.is_empty else 0.0
-        candidates.append(
-            (
-                round(in_hall, 3),
-                round(in_rooms, 3),
-                abs(float(np.angle(np.exp(1j * (angle - base))))),
-                angle,
-                moved,
-            )
-        )
+        turn = abs(float(np.angle(np.exp(1j * (angle - base)))))
+        if need_entry:
+            blocked = not entered(moved, hallways, door_xy, in_hall)
+            key: tuple = (blocked, round(in_hall + in_rooms, 3), turn)
+        else:
+            key = (round(in_hall, 3), round(in_rooms, 3), turn)
+        candidates.append((key, in_hall, angle, moved))
     # The walked orientation stands unless it puts much of the room into a hallway.
     first = candidates[0]
-    if first[0] <= FLIP_OVERLAP * first[4].area:
-        in_hall, _, _, angle, moved = first
+    if not need_entry and first[1] <= FLIP_OVERLAP * first[3].area:
+        _, in_hall, angle, moved = first
     else:
-        in_hall, _, _, angle, moved = min(candidates, key=lambda c: c[:3])
+        _, in_hall, angle, moved = min(candidates, key=lambda c: c[0])
     circle = None
     if fit.shape == "circle" and fit.radius is not None:
         c = moved.centroid
@@ -113,6 +127,22 @@ def place_room(
         id=room_id, polygon=exterior_ring(moved), shape=fit.shape, door=door_id, circle=circle
     )
     return Placement(room=room, rotation_deg=float(np.degrees(angle)), overlap_m2=in_hall)
+
+
+def entered(
+    room: Polygon, hallways: BaseGeometry, door_xy: np.ndarray, in_hall: float | None = None
+) -> bool:
+    """Whether a placed room keeps a way in at its door once the hallway area is cut
+    from it (``DOOR_REACH_M``, ``REACHABLE_KEEP``). ``in_hall``: its overlap with the
+    hallways, when known (no overlap: nothing to cut)."""
+    door = Point(float(door_xy[0]), float(door_xy[1]))
+    if hallways.is_empty or in_hall == 0.0:
+        return room.distance(door) <= DOOR_REACH_M
+    rest = room.difference(hallways)
+    if rest.is_empty or room.area <= 0:
+        return False
+    kept = sum(p.area for p in polygon_parts(rest) if p.distance(door) <= DOOR_REACH_M)
+    return kept >= REACHABLE_KEEP * room.area
 
 
 def _main_axis(poly: Polygon) -> float:

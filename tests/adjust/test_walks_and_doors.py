@@ -4,21 +4,32 @@ hallway still opens its room onto it."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 import shapely
 from adjust_floors import walked_floor
 from golden_floors import room_walk
 
 from floored.adjust.network import build_network
-from floored.adjust.plan import door_on_edge, plan_traces
+from floored.adjust.plan import (
+    DOOR_TO_ROOM_M,
+    _doors_onto_rooms,
+    _entries,
+    door_on_edge,
+    door_to_hallway,
+    plan_traces,
+)
 from floored.builtin_cues.corners import RightAngleCorners
 from floored.builtin_cues.rooms import RoomShapes
 from floored.builtin_cues.walls import CollinearWalls
 from floored.checks import check_plan
-from floored.geometry import map_hallway_area
+from floored.geometry import map_hallway_area, room_polygon
 from floored.io.native import parse_document
 from floored.mapping import build_uncorrected_map
+from floored.model import LandmarkEstimate, Room
 from floored.pipeline import optimize
 from floored.registry import Registry
+from floored.structure.rooms import entered, place_room
+from floored.structure.shapes import ShapeFit
 
 
 def _registry(*cues):
@@ -158,3 +169,82 @@ def test_the_solvers_analytic_jacobian_is_the_derivative_of_its_residuals(monkey
         analytic = seen["jac"](x).toarray()
         numeric = approx_derivative(seen["fun"], x, method="3-point")
         assert np.abs(analytic - numeric).max() < 1e-6 * max(1.0, np.abs(numeric).max())
+
+
+def test_a_room_is_entered_only_where_the_hallway_leaves_it_its_door_side():
+    hall = shapely.box(0, -1.25, 20, 1.25)
+    door = np.array([10.0, 1.25])
+    beside = shapely.box(8, 1.25, 12, 5.25)
+    assert entered(beside, hall, door)
+    # The same room walked the wrong way from its door: it lies across the hallway.
+    across = shapely.box(8, -6.0, 12, 1.25)
+    assert not entered(across, hall, door)
+    # Its far half past the hallway is most of it, but not at the door.
+    assert not entered(shapely.box(8, -6.0, 12, 1.6), hall, door)
+
+
+def test_a_room_walked_across_the_hallway_from_its_door_is_turned_to_its_door_side():
+    hall = shapely.box(0, -1.25, 20, 1.25)
+    ring = np.array([[0.0, 0.0], [4.0, 0.0], [4.0, 12.0], [0.0, 12.0]])
+    fit = ShapeFit("rectangle", ring, 0.0, 0.0, None, None, 0.0)
+    door = np.array([10.0, 1.25])
+
+    def place(need_entry):
+        # Door point (2, 12) on the outline's top edge: placed as walked at the hallway's
+        # north wall, the 4 x 12 m room hangs down across the 2.5 m hallway (a fifth of
+        # it, under FLIP_OVERLAP), and the hallway trim would leave only its far part,
+        # away from the door.
+        args = ("R1", "D1", fit, np.array([2.0, 12.0]), door, 0.0, 0.0, hall, shapely.Polygon())
+        return room_polygon(place_room(*args, 0.0, need_entry=need_entry).room)
+
+    assert not entered(place(False), hall, door)  # the paper's rule: under FLIP_OVERLAP
+    flipped = place(True)
+    assert flipped.bounds[1] == pytest.approx(1.25, abs=1e-6)
+    assert entered(flipped, hall, door)
+
+
+def _across(door_xy, neighbour=None):
+    """A 4 x 3 m room walked from a door on the hallway's north wall down across it."""
+    hall = shapely.box(0, -1.25, 20, 1.25)
+    walk = np.array([[10.0, 1.25], [12.0, 1.25], [12.0, -1.75], [8.0, -1.75], [8.0, 1.25]])
+    est = LandmarkEstimate("D1", float(door_xy[0]), float(door_xy[1]), 0.0)
+    rooms = [Room("R1", walk.copy(), "polygon", "D1")]
+    tries = [("R1", None, walk, est, 0.0, np.asarray(door_xy, float))]
+    if neighbour is not None:
+        rooms.append(Room("R2", neighbour, "polygon", None))
+        tries.append(("R2", None, neighbour, est, 0.0, np.asarray(door_xy, float)))
+    moved: dict = {}
+    return _entries(rooms, tries, hall, moved), hall
+
+
+def test_a_room_with_no_way_in_is_placed_again_on_its_doors_side():
+    rooms, hall = _across((10.0, 1.25))
+    assert entered(room_polygon(rooms[0]), hall, np.array([10.0, 1.25]))
+    assert room_polygon(rooms[0]).bounds[1] == pytest.approx(1.25, abs=1e-6)
+
+
+def test_a_room_is_not_made_reachable_over_its_neighbours_area():
+    taken = np.array([[7.0, 1.25], [13.0, 1.25], [13.0, 6.0], [7.0, 6.0]])
+    rooms, hall = _across((10.0, 1.25), neighbour=taken)
+    assert not entered(room_polygon(rooms[0]), hall, np.array([10.0, 1.25]))
+    assert rooms[0].polygon[:, 1].min() < -1.0  # kept where it was: reported, not drawn over
+
+
+def test_a_door_that_no_hallway_wall_holds_moves_to_the_nearest_hallway_edge():
+    hall = shapely.box(0, -1.25, 20, 1.25)
+    moved = door_to_hallway(np.array([10.0, 3.5]), hall)
+    assert moved == pytest.approx([10.0, 1.25], abs=1e-6)
+    near = np.array([10.0, 1.5])  # within reach: already a way in
+    assert door_to_hallway(near, hall) is near
+    far = np.array([10.0, 1.25 + DOOR_TO_ROOM_M + 0.5])  # too far to be this hallway's
+    assert door_to_hallway(far, hall) is far
+
+
+def test_a_door_left_off_its_trimmed_room_moves_to_where_the_room_meets_the_hallway():
+    hall = shapely.box(0, -1.25, 20, 1.25)
+    est = LandmarkEstimate("D1", 10.0, -1.25, 0.0)  # on the south wall; its room north
+    room = Room("R1", np.array([[8, 1.25], [12, 1.25], [12, 5.25], [8, 5.25]], float), door="D1")
+    _doors_onto_rooms([est], [room], hall)
+    assert (est.x, est.y) == pytest.approx((10.0, 1.25), abs=1e-6)
+    checks_before = shapely.Point(est.x, est.y).distance(room_polygon(room))
+    assert checks_before <= 1e-6
