@@ -1,6 +1,9 @@
 """The cues panel: every loaded cue with its parameter form, Run, Run all, progress and
 Cancel. It only asks for runs (:attr:`CuesPanel.runRequested`); the window runs them off
-the GUI thread and reports back through :meth:`show_run` and :meth:`set_progress`."""
+the GUI thread and reports back through :meth:`show_run` and :meth:`set_progress`.
+
+The pages are built from the registry's records (the cues' manifests): a cue's code is
+imported when it first runs, not when the panel is built."""
 
 from __future__ import annotations
 
@@ -27,12 +30,10 @@ class CuePage(QWidget):
 
     def __init__(self, record: CueRecord, panel: CuesPanel):
         super().__init__()
-        assert record.cue_class is not None
         self.record = record
-        self.cue_class = record.cue_class
         layout = QVBoxLayout(self)
         layout.setContentsMargins(6, 4, 6, 6)
-        about = self.cue_class.description or f"{record.name} cue"
+        about = record.description or f"{record.name} cue"
         description = QLabel(
             f"{about}<br><span style='color:#777'>{record.id} "
             f"{record.version} · {record.origin}</span>"
@@ -40,7 +41,7 @@ class CuePage(QWidget):
         description.setWordWrap(True)
         description.setTextFormat(Qt.TextFormat.RichText)
         layout.addWidget(description)
-        self.form = ParamForm(self.cue_class.all_params())
+        self.form = ParamForm(record.options)
         layout.addWidget(self.form)
         row = QHBoxLayout()
         self.defaults = QPushButton("Defaults")
@@ -49,7 +50,7 @@ class CuePage(QWidget):
         self.run = QPushButton("Run")
         self.run.setToolTip(f"Run {record.name} on the current map")
         self.run.setObjectName(f"run_{record.id}")
-        self.run.clicked.connect(lambda: panel.request([self.job()]))
+        self.run.clicked.connect(lambda: panel.request_jobs([self]))
         row.addWidget(self.defaults)
         row.addStretch(1)
         row.addWidget(self.run)
@@ -60,8 +61,15 @@ class CuePage(QWidget):
         layout.addWidget(self.result)
         layout.addStretch(1)
 
-    def job(self) -> CueJob:
-        return CueJob(self.cue_class, self.form.values())
+    def job(self) -> CueJob | None:
+        """The run of this cue with the options shown; None when its code fails to
+        import (the page then says why)."""
+        cue_class = self.record.load()
+        if cue_class is None:
+            self.result.setText(f"Failed to load: {self.record.error}")
+            self.result.setStyleSheet("color: #b3261e")
+            return None
+        return CueJob(cue_class, self.form.values())
 
 
 class CuesPanel(QWidget):
@@ -113,8 +121,19 @@ class CuesPanel(QWidget):
     def request(self, jobs: list[CueJob]) -> None:
         self.runRequested.emit(jobs)
 
+    def request_jobs(self, pages: list[CuePage]) -> None:
+        """Run these pages' cues (importing each on its first run); a cue that fails to
+        import is reported on its page and left out."""
+        jobs = [job for job in (page.job() for page in pages) if job is not None]
+        failed = [page.record for page in pages if not page.record.loaded]
+        if failed:
+            self.status.setText("; ".join(f"{r.name}: {r.error}" for r in failed))
+            self.status.setStyleSheet("color: #b3261e")
+        if jobs:
+            self.request(jobs)
+
     def request_all(self) -> None:
-        self.request([page.job() for page in self.pages.values()])
+        self.request_jobs(list(self.pages.values()))
 
     # -- reports
 

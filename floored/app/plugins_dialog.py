@@ -1,5 +1,6 @@
 """The plugins dialog: what ``floored plugins`` lists, as a table (id, name, version,
-origin, status, error), loaded cues first."""
+origin, status, error or note), loaded cues first. Read from the registry's records
+(the cues' manifests): opening it imports no cue code."""
 
 from __future__ import annotations
 
@@ -50,7 +51,9 @@ class PluginsDialog(QDialog):
         self.table.setEditTriggers(QTableWidget.EditTrigger.NoEditTriggers)
         self.table.setAlternatingRowColors(True)
         for row, r in enumerate(records):
-            for col, value in enumerate((r.id, r.name, r.version, r.origin, r.status, r.error)):
+            for col, value in enumerate(
+                (r.id, r.name, r.version, r.origin, r.status, r.error or r.note)
+            ):
                 item = QTableWidgetItem(value)
                 item.setToolTip(value)
                 if col == 4:

@@ -10,21 +10,24 @@ its constraint to the global adjustment (:mod:`floored.adjust.solver`).
 
 from __future__ import annotations
 
-from typing import Any
+from dataclasses import dataclass
 
 import numpy as np
 from shapely.geometry import LineString
 
-from floored.adjust.assign import (
+from floored.cues import Cue, CueOptions, Degrees, Feedback, Proposal, option
+from floored.cues.toolkit import (
+    PENDING,
     HallwayEvidence,
+    HallwayStraight,
     SideWall,
+    WallLine,
     assign_landmarks,
+    best_position,
     free_walls,
     hallway_evidence,
+    network_of,
 )
-from floored.adjust.constraints import HallwayStraight, WallLine
-from floored.adjust.engine import ConstraintCommand, network_of
-from floored.cues import Cue, Feedback, Param, Proposal
 from floored.model import Document
 
 HALLWAY_CONFIDENCE = {"walls": 0.9, "wall+traces": 0.75, "traces": 0.6}
@@ -32,6 +35,44 @@ HALLWAY_CONFIDENCE = {"walls": 0.9, "wall+traces": 0.75, "traces": 0.6}
 on one side, or traces alone."""
 SHORT_HALLWAY_M = 10.0
 """A segment shorter than this is less sure to be a hallway (a wide turn, a lobby)."""
+
+
+@dataclass(frozen=True)
+class WallOptions(CueOptions):
+    """Options of the collinear walls cue. The vote's bins, spread and smoothing are
+    constants of :mod:`floored.structure.voting`, not options: no one tunes them."""
+
+    orientation_eps_deg: Degrees = option(
+        10.0, "DBSCAN radius for the orientations of walls along no hallway", min=0.5, max=45.0
+    )
+    offset_eps_m: float = option(
+        1.2,
+        "DBSCAN radius for the offsets (eq. 2) of walls along no hallway",
+        unit="m",
+        min=0.1,
+        max=10.0,
+    )
+    min_confidence: float = option(
+        0.3, "the default policy accepts proposals at least this sure", min=0.0, max=1.0
+    )
+
+
+def hallway_confidence(e: HallwayEvidence) -> float:
+    """How sure a straight hallway is: by its evidence (:data:`HALLWAY_CONFIDENCE`),
+    less for a segment shorter than :data:`SHORT_HALLWAY_M`."""
+    short = 1.0 if e.segment.length >= SHORT_HALLWAY_M else 0.6
+    return HALLWAY_CONFIDENCE[e.source] * short
+
+
+def wall_confidence(w: SideWall, along_hallway: bool) -> float:
+    """How sure a wall is: a wall along a walked hallway is likely (its landmarks face
+    the walk), more so the more of its samples the vote's peak gathers and the more
+    landmarks agree; a free wall of two landmarks is a guess."""
+    support = float(w.vote.support)
+    many = min(1.0, len(w.landmarks) / 3)
+    if along_hallway:
+        return 0.5 + 0.25 * support + 0.25 * many
+    return 0.2 + 0.3 * support * many
 
 
 class CollinearWalls(Cue):
@@ -46,36 +87,9 @@ class CollinearWalls(Cue):
         "to their walls, and fits each wall by majority voting over all particle "
         "samples; other landmarks are grouped into walls by DBSCAN."
     )
-    params = (
-        Param(
-            "orientation_eps_deg",
-            "float",
-            10.0,
-            "DBSCAN radius for the orientations of walls along no hallway",
-            minimum=0.5,
-            maximum=45.0,
-            unit="deg",
-        ),
-        Param(
-            "offset_eps_m",
-            "float",
-            1.2,
-            "DBSCAN radius for the offsets (eq. 2) of walls along no hallway",
-            minimum=0.1,
-            maximum=10.0,
-            unit="m",
-        ),
-        Param(
-            "min_confidence",
-            "float",
-            0.3,
-            "the default policy accepts proposals at least this sure",
-            minimum=0.0,
-            maximum=1.0,
-        ),
-    )
+    Options = WallOptions
 
-    def run(self, doc: Document, params: dict[str, Any], feedback: Feedback) -> list[Proposal]:
+    def run(self, doc: Document, options: WallOptions, feedback: Feedback) -> list[Proposal]:
         net = network_of(doc)
         feedback.progress(0.3)
         assigned = assign_landmarks(doc, net)
@@ -85,29 +99,26 @@ class CollinearWalls(Cue):
         proposals = [self._hallway(e) for e in evidence]
         for e in evidence:
             proposals += [self._wall(doc, w, e) for w in e.walls]
-        for w in free_walls(doc, assigned, params["orientation_eps_deg"], params["offset_eps_m"]):
+        eps = (options.orientation_eps_deg, options.offset_eps_m)
+        for w in free_walls(doc, assigned, *eps):
             proposals.append(self._wall(doc, w, None))
         feedback.progress(1.0)
         return proposals
 
     def _hallway(self, e: HallwayEvidence) -> Proposal:
         s = e.segment
-        key = f"{self.id}:hallway:{s.id}"
-        c = HallwayStraight(key, s.id, float(e.width), float(e.width_sd))
-        confidence = HALLWAY_CONFIDENCE[e.source] * (1.0 if s.length >= SHORT_HALLWAY_M else 0.6)
         landmarks = sorted({lid for w in e.walls for lid in w.landmarks})
-        return Proposal(
-            cue=self.id,
-            code="hallway",
-            kind="hallway",
-            objects=(s.id,),
-            message=(
+        return self.propose(
+            "hallway",
+            (s.id,),
+            (
                 f"Hallway {s.id} is straight: {s.length:.1f} m walked at "
                 f"{np.degrees(s.phi):.1f} deg, {e.width:.1f} m wide from {e.source}"
                 + (f" ({', '.join(landmarks)})" if landmarks else "")
             ),
-            confidence=confidence,
-            fix=lambda: ConstraintCommand(f"hallway {s.id} straight", [c]),
+            hallway_confidence(e),
+            HallwayStraight(PENDING, s.id, float(e.width), float(e.width_sd)),
+            label=f"hallway {s.id} straight",
             geometry=LineString([s.point(s.s0), s.point(s.s1)]).buffer(0.5 * e.width),
             evidence={
                 "length_m": s.length,
@@ -119,31 +130,31 @@ class CollinearWalls(Cue):
         )
 
     def _wall(self, doc: Document, w: SideWall, e: HallwayEvidence | None) -> Proposal:
-        key = f"{self.id}:wall:{','.join(sorted(w.landmarks))}"
         line = w.vote.line
-        c = WallLine(key, tuple(w.landmarks), float(line.phi), float(line.d), w.segment, w.side)
         n = len(w.landmarks)
         where = (
             f"the {'left' if w.side > 0 else 'right'} wall of hallway {w.segment}"
             if e is not None
             else "one wall along no walked hallway"
         )
-        feet = line.project(np.array([doc.landmark(lid).samples.best()[:2] for lid in w.landmarks]))
+        feet = line.project(np.array([best_position(doc, lid)[:2] for lid in w.landmarks]))
         u = np.array([np.cos(line.phi), np.sin(line.phi)])
         s = feet @ u
         pts = np.array([feet[int(np.argmin(s))] - u, feet[int(np.argmax(s))] + u])
-        return Proposal(
-            cue=self.id,
-            code="wall",
-            kind="wall",
-            objects=tuple(w.landmarks),
-            message=(
+        constraint = WallLine(
+            PENDING, tuple(w.landmarks), float(line.phi), float(line.d), w.segment, w.side
+        )
+        return self.propose(
+            "wall",
+            tuple(w.landmarks),
+            (
                 f"{n} landmark{'s' if n > 1 else ''} ({', '.join(w.landmarks)}) on {where}, "
                 f"at {np.degrees(line.phi):.1f} deg, supported by "
                 f"{w.vote.supporting_samples} of {w.vote.samples} samples"
             ),
-            confidence=_wall_confidence(w, e is not None),
-            fix=lambda: ConstraintCommand(f"wall of {', '.join(w.landmarks)}", [c]),
+            wall_confidence(w, e is not None),
+            constraint,
+            label=f"wall of {', '.join(w.landmarks)}",
             geometry=LineString(pts),
             evidence={
                 "landmarks": n,
@@ -154,14 +165,3 @@ class CollinearWalls(Cue):
                 "hallway": w.segment,
             },
         )
-
-
-def _wall_confidence(w: SideWall, along_hallway: bool) -> float:
-    """How sure a wall is: a wall along a walked hallway is likely (its landmarks face
-    the walk), more so the more of its samples the vote's peak gathers and the more
-    landmarks agree; a free wall of two landmarks is a guess."""
-    support = float(w.vote.support)
-    many = min(1.0, len(w.landmarks) / 3)
-    if along_hallway:
-        return 0.5 + 0.25 * support + 0.25 * many
-    return 0.2 + 0.3 * support * many

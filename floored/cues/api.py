@@ -1,80 +1,33 @@
-"""The cue API, version 1. Plugins name the version they need in ``Cue.api_version``.
+"""The cue API, version 2. Plugins name the version they need in ``Cue.api_version``.
 
-Compatibility promise: within one API version, names here are only ever added to.
+Compatibility promise: within one API version, names here and in
+:mod:`floored.cues.toolkit` are only ever added to. Version-1 cues (``params`` tuples of
+:class:`~floored.cues.v1.Param`, ``run(doc, params: dict, feedback)``) keep loading
+through the adapter in :mod:`floored.cues.v1`.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import threading
 from abc import ABC, abstractmethod
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
 from shapely.geometry.base import BaseGeometry
 
 from floored.commands import Command
-from floored.errors import InputError
+from floored.cues.options import CueOptions, OptionSpec, fill, specs_of
 from floored.model import Document
 
-API_VERSION = 1
+API_VERSION = 2
 
-PARAM_TYPES = ("float", "int", "bool", "choice")
+SUPPORTED_API_VERSIONS = (1, 2)
+"""Cue API versions this floored loads: 2 natively, 1 through :mod:`floored.cues.v1`."""
 
-
-@dataclass(frozen=True)
-class Param:
-    """A declared cue parameter; the editor builds its form from these, the CLI's --set
-    parses them, and plugin authors write no widgets."""
-
-    name: str
-    type: str
-    default: Any
-    help: str
-    minimum: float | None = None
-    maximum: float | None = None
-    choices: tuple[str, ...] = ()
-    unit: str = ""
-
-    def coerce(self, value: Any, where: str = "") -> Any:
-        """``value`` (a string from the command line, or a Python value) checked and typed."""
-        where = where or self.name
-        try:
-            if self.type == "bool":
-                if isinstance(value, str):
-                    if value.lower() not in ("1", "0", "true", "false", "yes", "no", "on", "off"):
-                        raise ValueError(value)
-                    out: Any = value.lower() in ("1", "true", "yes", "on")
-                else:
-                    out = bool(value)
-            elif self.type == "int":
-                out = int(value)
-            elif self.type == "float":
-                out = float(value)
-            else:
-                out = str(value)
-        except (TypeError, ValueError):
-            raise InputError(f"expected a {self.type}, got {value!r}", where=where) from None
-        if self.type == "choice" and out not in self.choices:
-            raise InputError(f"expected one of {', '.join(self.choices)}, got {out!r}", where=where)
-        if self.type in ("int", "float"):
-            if out != out:  # NaN
-                raise InputError("not a number", where=where)
-            if self.minimum is not None and out < self.minimum:
-                raise InputError(f"must be >= {self.minimum}", where=where)
-            if self.maximum is not None and out > self.maximum:
-                raise InputError(f"must be <= {self.maximum}", where=where)
-        return out
-
-
-MIN_CONFIDENCE = Param(
-    "min_confidence",
-    "float",
-    0.5,
-    "the default policy accepts proposals at least this sure",
-    minimum=0.0,
-    maximum=1.0,
-)
+KIND_OF_CONSTRAINT = {"hallway": "hallway", "wall": "wall", "angle": "corner", "room": "room"}
+"""The proposal kind :meth:`Cue.propose` gives each kind of solver constraint."""
 
 
 class Canceled(Exception):
@@ -123,9 +76,16 @@ class Feedback:
             self._on_message(message)
 
 
+def proposal_key(cue_id: str, code: str, objects: Sequence[str]) -> str:
+    """The stable identity of a proposal: cue id, code and the sorted ids it touches."""
+    return f"{cue_id}:{code}:{','.join(sorted(objects))}"
+
+
 @dataclass
 class Proposal:
-    """One finding of a cue, for a person (or the default policy) to accept or reject."""
+    """One finding of a cue, for a person (or the default policy) to accept or reject.
+
+    Cues make them with :meth:`Cue.propose`, which fills in the cue and the key."""
 
     cue: str
     code: str
@@ -140,11 +100,12 @@ class Proposal:
     @property
     def key(self) -> str:
         """Stable identity across runs: cue id, code and the sorted ids it touches."""
-        return f"{self.cue}:{self.code}:{','.join(sorted(self.objects))}"
+        return proposal_key(self.cue, self.code, self.objects)
 
 
 class Cue(ABC):
-    """A structure cue. Subclass it, declare the class attributes, implement ``run``.
+    """A structure cue. Subclass it, declare the class attributes and ``Options``,
+    implement ``run``.
 
     A fresh instance is made for every run, so a cue may keep state on ``self``.
     """
@@ -156,32 +117,89 @@ class Cue(ABC):
     order: ClassVar[int] = 100
     """Where the pipeline runs it: walls 10, corners 20, rooms 30, plugins 100 by default."""
     description: ClassVar[str] = ""
-    params: ClassVar[tuple[Param, ...]] = ()
+    Options: ClassVar[type[CueOptions]] = CueOptions
+    """The cue's options: a frozen dataclass subclassing :class:`CueOptions`, each field
+    declared with :func:`floored.cues.option`."""
 
     @classmethod
-    def all_params(cls) -> tuple[Param, ...]:
-        """The cue's own parameters and the common ``min_confidence``."""
-        own = tuple(cls.params)
-        return own if any(p.name == MIN_CONFIDENCE.name for p in own) else (*own, MIN_CONFIDENCE)
+    def option_specs(cls) -> tuple[OptionSpec, ...]:
+        """The cue's options as the form and ``--set`` see them (its own, then the
+        common ``min_confidence``)."""
+        return specs_of(cls.Options)
 
     @classmethod
-    def resolve_params(cls, values: dict[str, Any] | None = None) -> dict[str, Any]:
-        """Defaults overlaid with ``values``, each checked against its declaration."""
-        declared = {p.name: p for p in cls.all_params()}
-        out = {name: p.default for name, p in declared.items()}
-        for name, value in (values or {}).items():
-            if name not in declared:
-                known = ", ".join(sorted(declared))
-                raise InputError(f"unknown parameter (known: {known})", where=f"{cls.id}.{name}")
-            out[name] = declared[name].coerce(value, where=f"{cls.id}.{name}")
-        return out
+    def options(cls, values: CueOptions | dict[str, Any] | None = None) -> CueOptions:
+        """The filled options: the defaults overlaid with ``values``, each checked."""
+        return fill(cls.Options, values, cls.id)
 
     @abstractmethod
-    def run(self, doc: Document, params: dict[str, Any], feedback: Feedback) -> list[Proposal]:
+    def run(self, doc: Document, options: Any, feedback: Feedback) -> list[Proposal]:
         """Find this cue's structure in ``doc`` and propose fixes. Must not change ``doc``:
         it is a snapshot, and a cue that changes it has its proposals refused
-        (:mod:`floored.cues.contain`)."""
+        (:mod:`floored.cues.contain`). ``options`` is a filled instance of ``Options``."""
 
-    def accepts(self, proposal: Proposal, params: dict[str, Any]) -> bool:
+    def accepts(self, proposal: Proposal, options: Any) -> bool:
         """The default policy of a headless run: sure enough."""
-        return proposal.confidence >= params[MIN_CONFIDENCE.name]
+        return proposal.confidence >= options.min_confidence
+
+    def key(self, code: str, objects: Sequence[str]) -> str:
+        """The stable key of this cue's proposal ``code`` on ``objects``."""
+        return proposal_key(self.id, code, objects)
+
+    def propose(
+        self,
+        code: str,
+        objects: Sequence[str],
+        message: str,
+        confidence: float,
+        constraint: Any = None,
+        *,
+        kind: str | None = None,
+        label: str | None = None,
+        fix: Callable[[], Command] | None = None,
+        geometry: BaseGeometry | None = None,
+        evidence: dict[str, Any] | None = None,
+    ) -> Proposal:
+        """A proposal of this cue, with its identity and stable key filled in.
+
+        ``constraint`` is a solver constraint (:mod:`floored.cues.toolkit`: Angle,
+        WallLine, ...) or a list of them, built with any key (``toolkit.PENDING``):
+        its key is set to the proposal's, and accepting it adds it to the global
+        adjustment. ``kind`` defaults to the constraint's (hallway, wall, corner,
+        room); ``label`` names the undo step. A cue whose fix is not a constraint
+        passes ``fix`` (a callable returning a floored Command) instead.
+        """
+        objects = tuple(objects)
+        key = self.key(code, objects)
+        if constraint is not None:
+            if fix is not None:
+                raise TypeError("propose() takes a constraint or a fix, not both")
+            many = list(constraint) if isinstance(constraint, list | tuple) else [constraint]
+            keyed = [dataclasses.replace(c, key=key) for c in many]
+            kind = kind or KIND_OF_CONSTRAINT.get(getattr(keyed[0], "kind", ""), "structure")
+            text = label or f"{self.name}: {message}"
+            fix = _constraint_fix(text, keyed)
+        if fix is None:
+            raise TypeError("propose() needs a constraint or a fix")
+        return Proposal(
+            cue=self.id,
+            code=code,
+            kind=kind or code,
+            objects=objects,
+            message=message,
+            confidence=float(confidence),
+            fix=fix,
+            geometry=geometry,
+            evidence=dict(evidence or {}),
+        )
+
+
+def _constraint_fix(text: str, constraints: list[Any]) -> Callable[[], Command]:
+    """A proposal's fix that adds ``constraints`` to the adjustment when accepted."""
+
+    def fix() -> Command:
+        from floored.adjust.engine import ConstraintCommand
+
+        return ConstraintCommand(text, constraints)
+
+    return fix

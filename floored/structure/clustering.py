@@ -9,7 +9,9 @@ distance of delta between walls is a chord of 2 sin(delta).
 from __future__ import annotations
 
 import numpy as np
-from sklearn.cluster import DBSCAN
+
+# scikit-learn (about 1 s to import, with scipy.stats behind it) is imported by the two
+# functions below when they have something to cluster, not with this module.
 
 
 def cluster_orientations(phi: np.ndarray, eps_deg: float) -> np.ndarray:
@@ -17,6 +19,8 @@ def cluster_orientations(phi: np.ndarray, eps_deg: float) -> np.ndarray:
     phi = np.asarray(phi, dtype=np.float64)
     if len(phi) == 0:
         return np.zeros(0, dtype=int)
+    from sklearn.cluster import DBSCAN
+
     points = np.column_stack([np.cos(2 * phi), np.sin(2 * phi)])
     eps = 2 * np.sin(np.radians(eps_deg))
     return DBSCAN(eps=eps, min_samples=1).fit(points).labels_
@@ -27,6 +31,8 @@ def cluster_offsets(d: np.ndarray, eps_m: float) -> np.ndarray:
     d = np.asarray(d, dtype=np.float64)
     if len(d) == 0:
         return np.zeros(0, dtype=int)
+    from sklearn.cluster import DBSCAN
+
     return DBSCAN(eps=eps_m, min_samples=1).fit(d[:, None]).labels_
 
 

@@ -13,8 +13,9 @@ is the line that the most samples support. Choices where the paper is silent:
   orientations, weighted by a Gaussian of the angle to its own: a Hough vote for
   collinearity, so that landmarks spread along a wall fix its orientation by their
   positions, over a long baseline, and not only by their noisy individual orientations.
-- Bins of 0.1 degree and 0.05 m, so the binning does not limit accuracy, smoothed by a
-  Gaussian of 0.75 m and 0.5 degree. The smoothing sets what "agree" means. Particle
+- Bins of :data:`BIN_DEG` and :data:`BIN_M` (0.1 degree, 0.05 m), so the binning does
+  not limit accuracy, smoothed by a Gaussian of :data:`SMOOTH_M` and :data:`SMOOTH_DEG`
+  (0.75 m, 0.5 degree). The smoothing sets what "agree" means. Particle
   clouds are often tighter than their error (a filter's samples share its biases: in
   the simulated floors one landmark's cloud spans +-0.3 m across its wall while
   landmarks of one wall sit up to a metre apart). With little smoothing the peak sits
@@ -33,6 +34,20 @@ import cv2
 import numpy as np
 
 from floored.structure.lines import Line, angle_diff_pi, normal, offsets
+
+SPREAD_DEG = 2.0
+"""Each sample also votes for the lines through its point this many degrees (a Gaussian's
+sigma) either side of its own orientation: the collinearity vote above."""
+BIN_DEG = 0.1
+"""Orientation bin of the accumulator, degrees."""
+BIN_M = 0.05
+"""Offset bin of the accumulator, metres."""
+SMOOTH_M = 0.75
+"""Smoothing of the accumulator across offsets (metres): what "agree" means, above."""
+SMOOTH_DEG = 0.5
+"""Smoothing of the accumulator across orientations (degrees)."""
+WINDOW_DEG = 8.0
+"""The orientation search reaches this far either side of the expected orientation."""
 
 
 @dataclass
@@ -64,11 +79,9 @@ def accumulate(
     weight: np.ndarray,
     thetas: np.ndarray,
     *,
-    spread_deg: float = 2.0,
-    bin_deg: float = 0.1,
-    bin_m: float = 0.05,
-    smooth_m: float = 0.75,
-    smooth_deg: float = 0.5,
+    spread_deg: float = SPREAD_DEG,
+    bin_deg: float = BIN_DEG,
+    bin_m: float = BIN_M,
 ) -> Accumulator:
     """Cast the votes of a group of samples for the orientations ``thetas``."""
     x, y, phi, w = _capped(*(np.asarray(a, dtype=np.float64) for a in (x, y, phi, weight)))
@@ -91,12 +104,12 @@ def accumulate(
     acc = np.bincount(flat, weights=votes.ravel(), minlength=len(thetas) * n_rho)
     acc = acc.reshape(len(thetas), n_rho)
     step_deg = float(np.degrees(thetas[1] - thetas[0])) if len(thetas) > 1 else bin_deg
-    if smooth_m > 0 or smooth_deg > 0:
+    if SMOOTH_M > 0 or SMOOTH_DEG > 0:
         acc = cv2.GaussianBlur(
             acc,
             (0, 0),
-            sigmaX=max(smooth_m / bin_m, 0.3),
-            sigmaY=max(smooth_deg / step_deg, 0.3),
+            sigmaX=max(SMOOTH_M / bin_m, 0.3),
+            sigmaY=max(SMOOTH_DEG / step_deg, 0.3),
             borderType=cv2.BORDER_CONSTANT,
         )
     return Accumulator(acc, thetas, d_max, bin_m, np.array([cx, cy]))
@@ -161,12 +174,10 @@ def vote_line(
     weight: np.ndarray,
     phi0: float,
     *,
-    window_deg: float = 8.0,
-    spread_deg: float = 2.0,
-    bin_deg: float = 0.1,
-    bin_m: float = 0.05,
-    smooth_m: float = 0.75,
-    smooth_deg: float = 0.5,
+    window_deg: float = WINDOW_DEG,
+    spread_deg: float = SPREAD_DEG,
+    bin_deg: float = BIN_DEG,
+    bin_m: float = BIN_M,
 ) -> Vote:
     """Vote for the wall line of a group of samples whose orientations are near ``phi0``
     (the one-wall case of :func:`vote_parallel`)."""
@@ -177,8 +188,6 @@ def vote_line(
         spread_deg=spread_deg,
         bin_deg=bin_deg,
         bin_m=bin_m,
-        smooth_m=smooth_m,
-        smooth_deg=smooth_deg,
     )[0]
 
 
@@ -186,21 +195,19 @@ def vote_parallel(
     groups: list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]],
     phi0: float,
     *,
-    window_deg: float = 8.0,
-    spread_deg: float = 2.0,
-    bin_deg: float = 0.1,
-    bin_m: float = 0.05,
-    smooth_m: float = 0.75,
-    smooth_deg: float = 0.5,
+    window_deg: float = WINDOW_DEG,
+    spread_deg: float = SPREAD_DEG,
+    bin_deg: float = BIN_DEG,
+    bin_m: float = BIN_M,
 ) -> list[Vote]:
     """One vote for several parallel walls (the two sides of a hallway): the orientation
     is the one where the walls' best lines together gather the most votes, and each wall
     then takes its best offset at that orientation. Parallelism is imposed in the vote
     instead of averaging two separately fitted orientations afterwards."""
     coarse = theta_grid(phi0, window_deg, bin_deg * COARSE_STEPS)
-    score = _parallel_score(groups, coarse, spread_deg, bin_deg, bin_m, smooth_m, smooth_deg)[0]
+    score = _parallel_score(groups, coarse, spread_deg, bin_deg, bin_m)[0]
     thetas = theta_grid(float(coarse[int(np.argmax(score))]), bin_deg * COARSE_STEPS, bin_deg)
-    score, accs = _parallel_score(groups, thetas, spread_deg, bin_deg, bin_m, smooth_m, smooth_deg)
+    score, accs = _parallel_score(groups, thetas, spread_deg, bin_deg, bin_m)
     i = int(np.argmax(score))
     di = _subbin(np.asarray(score)[:, None].repeat(3, axis=1), i, 1)[0]
     votes = []
@@ -221,8 +228,6 @@ def _parallel_score(
     spread_deg: float,
     bin_deg: float,
     bin_m: float,
-    smooth_m: float,
-    smooth_deg: float,
 ) -> tuple[np.ndarray, list[Accumulator]]:
     """For each orientation, how strongly the walls' best lines there are supported
     together, and the walls' accumulators. Each wall's profile is normalised to its peak
@@ -235,8 +240,6 @@ def _parallel_score(
             spread_deg=spread_deg,
             bin_deg=bin_deg,
             bin_m=bin_m,
-            smooth_m=smooth_m,
-            smooth_deg=smooth_deg,
         )
         for g in groups
     ]

@@ -3,14 +3,18 @@ progress and cancel, and a cue that raises shows its error without closing anyth
 
 from __future__ import annotations
 
+import dataclasses
+
 from app_helpers import CornerCue, DeleteRoomsCue, RaisingCue, SlowCue, make_registry, run_all
 from PySide6.QtWidgets import QCheckBox, QComboBox, QDoubleSpinBox, QSpinBox
 
 from floored.app.param_form import ParamForm
+from floored.cues.v1 import as_v2
 
 
 def test_forms_are_built_from_the_declarations(qapp):
-    form = ParamForm(DeleteRoomsCue.all_params())
+    cue = as_v2(DeleteRoomsCue)  # an API-1 cue, through the adapter
+    form = ParamForm(cue.option_specs())
     limit, margin = form.widgets["limit"], form.widgets["margin"]
     assert isinstance(limit, QSpinBox) and (limit.minimum(), limit.maximum()) == (1, 50)
     assert isinstance(margin, QDoubleSpinBox) and margin.maximum() == 5.0
@@ -35,7 +39,7 @@ def test_forms_are_built_from_the_declarations(qapp):
         "mode": "large",
         "min_confidence": 0.5,
     }
-    assert DeleteRoomsCue.resolve_params(values) == values
+    assert dataclasses.asdict(cue.options(values)) == values
     form.reset()
     assert form.values()["limit"] == 6
 

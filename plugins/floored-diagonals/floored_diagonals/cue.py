@@ -6,17 +6,18 @@ junctions near 90 degrees. Real buildings also have 45-degree wings and chamfere
 corridors (the case ArcGIS's "right angles and diagonals" regularisation covers).
 Left alone, such a corner keeps the heading error of the walks that mapped it.
 
-How: on floored's review engine (:mod:`floored.adjust.engine`), like the built-in
-cues. The junctions come from the document's hallway network
-(:func:`~floored.adjust.engine.network_of`), built from the walks. Each junction's
-``angle_deg`` is the angle between the two segments' lines, in (0, 90], so an arm turn
-of 45 or 135 degrees is the same 45-degree junction. A junction within
+How: with floored's plugin toolkit (:mod:`floored.cues.toolkit`, the versioned surface
+for cues), like the built-in cues. The junctions come from the document's hallway
+network (``toolkit.network_of``), built from the walks. Each junction's ``angle_deg``
+is the angle between the two segments' lines, in (0, 90], so an arm turn of 45 or 135
+degrees is the same 45-degree junction (``toolkit.junctions_near``). A junction within
 ``tolerance_deg`` of 45 becomes a proposal whose fix adds an angle constraint
-(:func:`floored.builtin_cues.corners.angle_proposal`). Accepting it does not edit the
-plan: the plan is solved again from every accepted constraint. The hallways (and the
-landmarks, walls and rooms bound to them) turn as little as they can, whatever the
-order of acceptance. Like a right angle, the constraint takes effect once both
-hallways are accepted as straight (the ``walls`` cue).
+(``toolkit.propose_corner``, with the confidence every corner cue shares,
+``toolkit.corner_confidence``). Accepting it does not edit the plan: the plan is solved
+again from every accepted constraint. The hallways (and the landmarks, walls and rooms
+bound to them) turn as little as they can, whatever the order of acceptance. Like a
+right angle, the constraint takes effect once both hallways are accepted as straight
+(the ``walls`` cue).
 
 Junctions near 90 degrees are the built-in cue's business; they are never within the
 tolerance (at most 20 degrees) of 45.
@@ -24,15 +25,27 @@ tolerance (at most 20 degrees) of 45.
 
 from __future__ import annotations
 
-from typing import Any
+from dataclasses import dataclass
 
-from floored.adjust.engine import network_of
-from floored.builtin_cues.corners import angle_proposal
-from floored.cues import API_VERSION, Cue, Feedback, Param, Proposal
+from floored.cues import API_VERSION, Cue, CueOptions, Degrees, Feedback, Proposal, option
+from floored.cues.toolkit import (
+    junctions_near,
+    network_of,
+    propose_corner,
+)
 from floored.model import Document
 
 DIAGONAL_DEG = 45.0
 """The angle between two hallways' lines that this cue makes exact (arms at 45 or 135)."""
+
+
+@dataclass(frozen=True)
+class DiagonalOptions(CueOptions):
+    """Options of the diagonal corners cue."""
+
+    tolerance_deg: Degrees = option(
+        5.0, "how far from 45 degrees a diagonal corner may be", min=0.0, max=20.0
+    )
 
 
 class DiagonalCorners(Cue):
@@ -40,7 +53,7 @@ class DiagonalCorners(Cue):
 
     id = "diagonals"
     name = "Diagonal corners"
-    version = "2.0"
+    version = "2.1"
     api_version = API_VERSION
     order = 25  # after the right-angle corners (20), before the rooms (30)
     description = (
@@ -48,26 +61,17 @@ class DiagonalCorners(Cue):
         "makes the angle exact: a 45-degree constraint of the global adjustment. "
         "Right angles are left to the corners cue."
     )
-    params = (
-        Param(
-            "tolerance_deg",
-            "float",
-            5.0,
-            "how far from 45 degrees a diagonal corner may be",
-            minimum=0.0,
-            maximum=20.0,
-            unit="deg",
-        ),
-    )
+    Options = DiagonalOptions
 
-    def run(self, doc: Document, params: dict[str, Any], feedback: Feedback) -> list[Proposal]:
+    def run(self, doc: Document, options: DiagonalOptions, feedback: Feedback) -> list[Proposal]:
         net = network_of(doc)
-        tol = params["tolerance_deg"]
+        near = list(junctions_near(net, DIAGONAL_DEG, options.tolerance_deg))
         proposals = []
-        for i, j in enumerate(net.junctions):
+        for i, j in enumerate(near):
             feedback.check()
-            feedback.progress(i / max(len(net.junctions), 1))
-            if abs(j.angle_deg - DIAGONAL_DEG) <= tol:
-                proposals.append(angle_proposal(self, "diagonal", net, j, DIAGONAL_DEG, tol))
+            feedback.progress(i / len(near))
+            proposals.append(
+                propose_corner(self, "diagonal", net, j, DIAGONAL_DEG, options.tolerance_deg)
+            )
         feedback.progress(1.0)
         return proposals

@@ -11,6 +11,8 @@ from floored.adjust.engine import accepted_keys_of, network_of
 from floored.builtin_cues.corners import RightAngleCorners
 from floored.builtin_cues.walls import CollinearWalls
 from floored.commands import History, RejectCommand
+from floored.cues import manifest
+from floored.cues.toolkit import corner_confidence
 from floored.io.native import parse_document
 from floored.model import Document
 from floored.pipeline import optimize, propose
@@ -48,7 +50,7 @@ def test_a_near_diagonal_junction_is_proposed(second: float) -> None:
     measured = p.evidence["angle_deg"]
     expected = second if second < 90 else 180.0 - second
     assert measured == pytest.approx(expected, abs=0.5)
-    assert p.confidence == pytest.approx(1.0 - 0.5 * abs(measured - 45.0) / 5.0)
+    assert p.confidence == pytest.approx(corner_confidence(abs(measured - 45.0), 5.0))
     assert p.geometry is not None and p.geometry.contains(p.geometry.centroid)
     assert all(h in p.message for h in p.objects)
 
@@ -104,7 +106,8 @@ def test_tolerance_parameter() -> None:
     doc = golden(52.0)
     assert propose(doc, DiagonalCorners).proposals == []
     assert len(propose(doc, DiagonalCorners, {"tolerance_deg": 8}).proposals) == 1
-    assert "reach_m" not in DiagonalCorners.resolve_params()
+    assert DiagonalCorners.options({"tolerance_deg": "8"}).tolerance_deg == 8.0
+    assert [o.name for o in DiagonalCorners.option_specs()] == ["tolerance_deg", "min_confidence"]
 
 
 def test_rejected_proposal_is_not_proposed_again() -> None:
@@ -115,11 +118,12 @@ def test_rejected_proposal_is_not_proposed_again() -> None:
     assert run.proposals == [] and run.skipped_rejected == 1
 
 
-def test_entry_point_is_registered() -> None:
+def test_entry_point_is_registered_from_its_manifest() -> None:
     registry = Registry.discover()
     (record,) = [r for r in registry.records if r.id == "diagonals"]
     assert record.loaded, record.error
     assert record.origin == "package floored-diagonals"
+    assert record.manifest is not None and record.order == 25  # read, not imported
     assert record.cue_class is DiagonalCorners
     assert registry.get("diagonals") is DiagonalCorners
     assert DiagonalCorners.order == 25
@@ -129,3 +133,8 @@ def test_optimize_on_the_sample_floor(cue_registry, sample_document) -> None:
     report = optimize(sample_document, cue_registry(DiagonalCorners))
     assert report.ok, report.table()
     assert [r.cue_id for r in report.runs] == ["diagonals"]
+
+
+def test_the_manifest_matches_the_code() -> None:
+    """floored-cues.json is generated: python -m floored.cues.manifest --dist floored-diagonals"""
+    assert manifest.main(["--dist", "floored-diagonals", "--check"]) == 0

@@ -1,0 +1,1 @@
+raise RuntimeError("discovery imported a plugin package")
