@@ -2,7 +2,8 @@
 
 Ten parallel 100 m hallways, each with 25 rooms on either side (every tenth room round),
 a door per room and the hallways' walls: about 1,000 m² of hallway and 10,000 m² of
-rooms. Prints a markdown table of the time per format (best of ``--repeat`` runs).
+rooms. Prints a markdown table of the time per format (best of ``--repeat`` runs): wall
+time, and the process's CPU time, which a loaded machine inflates less.
 
     python bench/export_speed.py [--repeat 3] [--resolution 0.05]
 """
@@ -22,6 +23,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from floored.export import export_document  # noqa: E402
 from floored.geometry import circle_ring  # noqa: E402
+from floored.io.geojson import export_geojson  # noqa: E402
 from floored.model import (  # noqa: E402
     Circle,
     Document,
@@ -84,13 +86,24 @@ def synthetic_floor() -> Document:
     fmap = FloorMap(
         walls=walls, hallways=hallways, rooms=rooms, landmarks=estimates, source="optimized"
     )
-    return Document(landmarks=landmarks, name="synthetic 500 rooms", map=fmap)
+    # The indoor-map exports (imdf, osm) need a georef; the others ignore it.
+    georef = {"origin_lat": 52.52, "origin_lon": 13.405, "rotation_deg": 30.0}
+    return Document(landmarks=landmarks, name="synthetic 500 rooms", map=fmap, georef=georef)
+
+
+def _export(doc: Document, to: str, path: Path, style: str, resolution: float) -> list[Path]:
+    """One export as ``floored export`` runs it (GeoJSON is floored.io's)."""
+    if to == "geojson":
+        export_geojson(doc, path)
+        return [path]
+    return export_document(doc, to, path, style=style, resolution=resolution)
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--resolution", type=float, default=0.05)
+    parser.add_argument("--only", metavar="F,G", help="only these formats (e.g. dxf,gpkg)")
     args = parser.parse_args()
     os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
     doc = synthetic_floor()
@@ -99,25 +112,31 @@ def main() -> None:
         ("png plan", "png", "plan"),
         ("png occupancy", "png", "occupancy"),
         ("svg", "svg", "plan"),
+        ("gpkg", "gpkg", "plan"),
+        ("geojson", "geojson", "plan"),
+        ("imdf", "imdf", "plan"),
+        ("osm", "osm", "plan"),
     ]
     print(
         f"{len(doc.map.rooms)} rooms, {len(doc.map.walls)} walls, "
         f"{len(doc.map.landmarks)} doors; resolution {args.resolution} m/px\n"
     )
-    print("| format | time (s) | output (MB) | files |")
-    print("| --- | ---: | ---: | --- |")
+    print("| format | time (s) | cpu (s) | output (MB) | files |")
+    print("| --- | ---: | ---: | ---: | --- |")
     with tempfile.TemporaryDirectory() as tmp:
+        only = set(args.only.split(",")) if args.only else None
         for label, to, style in cases:
-            best = float("inf")
+            if only is not None and to not in only and label not in only:
+                continue
+            best = cpu = float("inf")
             for _ in range(args.repeat):
-                t0 = time.perf_counter()
-                paths = export_document(
-                    doc, to, Path(tmp) / f"bench.{to}", style=style, resolution=args.resolution
-                )
+                t0, c0 = time.perf_counter(), time.process_time()
+                paths = _export(doc, to, Path(tmp) / f"bench.{to}", style, args.resolution)
                 best = min(best, time.perf_counter() - t0)
+                cpu = min(cpu, time.process_time() - c0)
             size = sum(p.stat().st_size for p in paths) / 1e6
             names = ", ".join(p.suffix for p in paths)
-            print(f"| {label} | {best:.2f} | {size:.2f} | {names} |")
+            print(f"| {label} | {best:.2f} | {cpu:.2f} | {size:.2f} | {names} |")
 
 
 if __name__ == "__main__":

@@ -19,15 +19,33 @@ from shapely.ops import polylabel
 from floored.export import layers as L
 from floored.export.backend import Backend, send
 from floored.export.primitives import Circle, Door, Line, Point, Polygon, Polyline, Primitive, Text
+from floored.export.sheet import TAG_MM, Sheet, place_sheet
 from floored.export.text import display_text
-from floored.geometry import polygon_parts, ring_polygon
+from floored.geometry import circle_ring, polygon_parts, ring_polygon
 from floored.mapping.uncorrected import current_map
 from floored.model import Document, FloorMap, LandmarkEstimate, Room
+from floored.model.attributes import DEFAULT_DOOR_WIDTH, door_width, room_attributes
 
-DOOR_WIDTH = 0.9
-"""Metres; the documents carry no door widths, and 0.9 m is the common clear opening."""
+DOOR_WIDTH = DEFAULT_DOOR_WIDTH
+"""Metres: a door's width when its landmark has no ``door_width`` (0.9 m, the common
+clear opening); :func:`floored.model.attributes.door_width` gives each door's own."""
 LABEL_HEIGHT = 0.25
-"""Metres per text line: 2.5 mm on paper at 1:100, the usual annotation height."""
+"""Metres per text line of the raster plan: 2.5 mm on paper at 1:100. A CAD drawing
+sizes its labels from its plot scale instead (:class:`CadOptions`)."""
+WALL_RUN = "wall-run-{}"
+"""The ``source`` of the k-th wall run: runs are derived, no map element has them."""
+
+
+@dataclass(frozen=True)
+class CadOptions:
+    """What a CAD drawing adds to the walk: walls ``wall_thickness`` metres thick drawn
+    as outlines of wall runs (the plan's wall lines go to the unplotted A-WALL-CNTR), a
+    sheet at 1:``scale`` (None: the finest standard scale that fits) and text sized on
+    that sheet (room tags 2.5 mm on paper)."""
+
+    wall_thickness: float = 0.15
+    scale: int | None = None
+
 
 Bounds = tuple[float, float, float, float]
 
@@ -38,13 +56,15 @@ class Scene:
 
     ``bounds`` (xmin, ymin, xmax, ymax) covers the primitives on layers that are on;
     ``north`` is the direction of geographic north in the local frame (radians CCW
-    from +x), pi/2 unless the document's georef turns the frame.
+    from +x), pi/2 unless the document's georef turns the frame; ``sheet`` is the
+    printed sheet of a CAD drawing (None for the raster plan, which frames itself).
     """
 
     primitives: list[Primitive] = field(default_factory=list)
     bounds: Bounds | None = None
     north: float = math.pi / 2
     name: str | None = None
+    sheet: Sheet | None = None
 
 
 def walk(doc: Document, backend: Backend, fmap: FloorMap | None = None) -> Scene:
@@ -67,20 +87,69 @@ def render(scene: Scene, backend: Backend, visible_only: bool = False) -> None:
     backend.finish()
 
 
-def build_scene(doc: Document, fmap: FloorMap | None = None) -> Scene:
-    """The primitives of ``doc``'s map, back to front, with their bounds and north."""
+def build_scene(
+    doc: Document, fmap: FloorMap | None = None, cad: CadOptions | None = None
+) -> Scene:
+    """The primitives of ``doc``'s map, back to front, with their bounds and north;
+    with ``cad``, walls with thickness, a sheet and text sized for it."""
     m = fmap if fmap is not None else current_map(doc)
     label_at = {r.id: label_point(r) for r in m.rooms}
-    prims = [
-        *_areas(m),
-        *(Line(L.WALL, w.id, _xy(w.a), _xy(w.b), style=L.STYLES[L.WALL]) for w in m.walls),
-        *_landmarks(doc, m, label_at),
-        *_labels(m, label_at),
-        *_traces(doc),
-    ]
-    visible = [p for p in prims if L.LAYERS[p.layer].on]
+    areas = list(_areas(m))
+    doors = list(_landmarks(doc, m, label_at))
+    if cad is None:
+        walls: list[Primitive] = [
+            Line(L.WALL, w.id, _xy(w.a), _xy(w.b), style=L.STYLES[L.WALL]) for w in m.walls
+        ]
+    else:
+        walls = [
+            *_wall_runs(_doors_of(doc, m), areas, doors, cad.wall_thickness),
+            *(Line(L.WALL_CNTR, w.id, _xy(w.a), _xy(w.b), style=L.STYLES[L.WALL]) for w in m.walls),
+        ]
+    traces = list(_traces(doc))
+    visible = [p for p in (*areas, *walls, *doors, *traces) if L.LAYERS[p.layer].on]
+    bounds = primitive_bounds(visible)
+    sheet = place_sheet(bounds, cad.scale) if cad is not None else None
+    height = TAG_MM * sheet.m_per_mm if sheet is not None else LABEL_HEIGHT
+    prims = [*areas, *walls, *doors, *_labels(m, label_at, height), *traces]
     name = display_text(doc.name) if doc.name is not None else None
-    return Scene(prims, primitive_bounds(visible), north_direction(doc), name)
+    return Scene(prims, bounds, north_direction(doc), name, sheet)
+
+
+def _doors_of(doc: Document, m: FloorMap) -> dict[str, list[str]]:
+    """Room id -> its door landmarks, by :func:`_door_rooms` (the rule the occupancy map's
+    ``room_doors`` also follows), for the map being drawn."""
+    kinds = {lm.id: lm.kind for lm in doc.landmarks}
+    out: dict[str, list[str]] = {}
+    for door, room in _door_rooms(doc, m).items():
+        if kinds.get(door) == "door":
+            out.setdefault(room, []).append(door)
+    return out
+
+
+def _wall_runs(
+    doors_of: dict[str, list[str]],
+    areas: list[Primitive],
+    doors: list[Primitive],
+    thickness: float,
+) -> Iterator[Primitive]:
+    """The wall runs round the free space (:mod:`floored.export.walls`), as polygons."""
+    from floored.export.walls import wall_runs
+
+    halls, rooms = [], {}
+    for p in areas:
+        if isinstance(p, Polygon) and p.layer == L.HALL:
+            halls.append(ring_polygon(p.exterior, p.holes))
+        elif isinstance(p, Polygon) and p.layer == L.ROOM:
+            rooms[p.source] = ring_polygon(p.exterior, p.holes)
+        elif isinstance(p, Circle):
+            rooms[p.source] = ring_polygon(_ring(circle_ring(*p.center, p.radius)))
+    at = {d.source: (*d.at, d.width, d.angle) for d in doors if isinstance(d, Door)}
+    style = L.STYLES[L.WALL]
+    for k, run in enumerate(wall_runs(halls, rooms, at, doors_of, thickness)):
+        holes = tuple(np.asarray(h.coords)[:-1] for h in run.interiors)
+        yield Polygon(
+            L.WALL, WALL_RUN.format(k + 1), np.asarray(run.exterior.coords)[:-1], holes, style
+        )
 
 
 def _areas(m: FloorMap) -> Iterator[Primitive]:
@@ -101,23 +170,39 @@ def _landmarks(
     doc: Document, m: FloorMap, label_at: dict[str, tuple[float, float]]
 ) -> Iterator[Primitive]:
     """A door symbol for each door, a point for every other landmark estimate."""
-    kinds = {lm.id: lm.kind for lm in doc.landmarks}
+    by_id = {lm.id: lm for lm in doc.landmarks}
     door_room = _door_rooms(doc, m)
     for e in m.landmarks:
         at = (float(e.x), float(e.y))
-        kind = kinds.get(e.id, "other")
+        lm = by_id.get(e.id)
+        kind = lm.kind if lm is not None else "other"
         if kind == "door":
             angle = door_angle(e, label_at.get(door_room.get(e.id, "")))
-            yield Door(L.DOOR, e.id, at, angle, DOOR_WIDTH, style=L.STYLES[L.DOOR])
+            yield Door(L.DOOR, e.id, at, angle, door_width(lm), style=L.STYLES[L.DOOR])
         else:
             yield Point(L.LANDMARK, e.id, at, kind, style=L.STYLES[L.LANDMARK])
 
 
-def _labels(m: FloorMap, label_at: dict[str, tuple[float, float]]) -> Iterator[Primitive]:
-    """Each room's id (as :func:`display_text` shows it) and area in m²."""
+def _labels(
+    m: FloorMap, label_at: dict[str, tuple[float, float]], height: float
+) -> Iterator[Primitive]:
+    """Each room's tag: its number (the id when it has none), its name when set, and its
+    area in m², shown as :func:`display_text` shows text; ``fields`` carry the room
+    schedule's NUMBER, NAME, USE and AREA (m², one decimal) for CAD."""
     for r in m.rooms:
-        lines = (display_text(r.id), f"{room_area(r):.1f} m²")
-        yield Text(L.TEXT, r.id, label_at[r.id], lines, LABEL_HEIGHT, style=L.STYLES[L.TEXT])
+        attrs = room_attributes(r)
+        number = display_text(attrs.get("number", r.id))
+        name = display_text(attrs["name"]) if "name" in attrs else None
+        area = f"{room_area(r):.1f}"
+        lines = (number, *([name] if name else []), f"{area} m²")
+        fields = (
+            ("NUMBER", number),
+            ("NAME", name or ""),
+            ("USE", display_text(attrs.get("use", ""))),
+            ("AREA", area),
+        )
+        style = L.STYLES[L.TEXT]
+        yield Text(L.TEXT, r.id, label_at[r.id], lines, height, style=style, fields=fields)
 
 
 def _traces(doc: Document) -> Iterator[Primitive]:

@@ -19,73 +19,43 @@ What CAD programs do with a metre drawing, and why this module exists:
   metres, ``$PLIMMAX`` (which ezdxf copies from the active layout) is the sheet in metres
   as LibreCAD wants it; ``$PSVPSCALE`` = 1/N and a centring ``$PINSBASE`` do the rest.
 
-The scale is the finest of 1:100, 1:200, 1:500, ... at which the map fits an ISO sheet
-no larger than A1, on the smallest such sheet, in landscape or portrait like the map.
+The sheet and scale come from :mod:`floored.export.sheet` (``--scale 1:N``, else the
+finest of 1:100, 1:200, 1:500, ... at which the map fits A3 to A1). The sheet frame and
+title block (:mod:`floored.export.dxf_title`) are one INSERT in *model* space at the
+plot scale, which the layout's viewport (the whole sheet at 1:N) shows where a paper
+space title block would be: LibreCAD reads paper space entities into model space (a
+paper space title block printed a second, 1:1000 copy at the drawing's origin) and
+prints model space only, so this is the one place that prints the same sheet in
+AutoCAD's layout and in ``librecad dxf2pdf``.
 """
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass
+from collections.abc import Callable
 
 from ezdxf.document import Drawing
 
-from floored.export.layers import NOPLOT
+from floored.export.dxf_title import TITLE_BLOCK, add_title_block
+from floored.export.layers import NOPLOT, TITLE
+from floored.export.sheet import MARGIN_MM, SCALES, SHEETS_MM, Sheet, choose_sheet
 
-SHEETS_MM: dict[str, tuple[float, float]] = {
-    "A3": (420.0, 297.0),
-    "A2": (594.0, 420.0),
-    "A1": (841.0, 594.0),
-}
-"""ISO sheets, landscape, smallest first."""
-SCALES = (100, 200, 500, 1000, 2000, 5000, 10000)
-"""Scale denominators, finest first (1:100 and 1:200 are the usual floor plan scales)."""
-MARGIN_MM = 10.0
+__all__ = ["MARGIN_MM", "MM", "SCALES", "SHEETS_MM", "Sheet", "choose_sheet", "setup_plot"]
+
 MM = 0.001
 """Metres per millimetre: paper space is in the model's unit, metres."""
 
 
-@dataclass(frozen=True)
-class Sheet:
-    """The chosen sheet (size in mm, portrait or landscape) and scale 1:``denominator``."""
-
-    name: str
-    width_mm: float
-    height_mm: float
-    denominator: int
-
-    @property
-    def scale(self) -> float:
-        """Paper metres per model metre, e.g. 0.01 at 1:100."""
-        return 1.0 / self.denominator
-
-
-def choose_sheet(width_m: float, height_m: float) -> Sheet:
-    """The finest standard scale at which a ``width_m`` x ``height_m`` map fits a sheet."""
-    portrait = height_m > width_m
-    for denominator in SCALES:
-        for name, (w, h) in SHEETS_MM.items():
-            if portrait:
-                w, h = h, w
-            usable_w, usable_h = (w - 2 * MARGIN_MM) * MM, (h - 2 * MARGIN_MM) * MM
-            if width_m / denominator <= usable_w and height_m / denominator <= usable_h:
-                return Sheet(name, w, h, denominator)
-    w, h = SHEETS_MM["A1"]
-    if portrait:
-        w, h = h, w
-    need = max(width_m / ((w - 2 * MARGIN_MM) * MM), height_m / ((h - 2 * MARGIN_MM) * MM))
-    return Sheet("A1", w, h, int(10 ** math.ceil(math.log10(need))))
-
-
-def setup_plot(doc: Drawing, bounds: tuple[float, float, float, float]) -> Sheet:
-    """Give ``doc`` a sheet layout with a scaled viewport and LibreCAD's print variables."""
-    xmin, ymin, xmax, ymax = bounds
-    width, height = max(xmax - xmin, 1.0), max(ymax - ymin, 1.0)
-    cx, cy = (xmin + xmax) / 2, (ymin + ymax) / 2
-    sheet = choose_sheet(width, height)
-    name = f"Plan 1-{sheet.denominator}"
+def setup_plot(
+    doc: Drawing,
+    sheet: Sheet,
+    name: str | None,
+    north: float,
+    escape: Callable[[str], str],
+) -> None:
+    """Give ``doc`` a sheet layout with a viewport at the sheet's scale, the sheet's title
+    block, and LibreCAD's print variables."""
     layout = doc.layouts.active_layout()
-    doc.layouts.rename(layout.name, name)
+    doc.layouts.rename(layout.name, f"Plan 1-{sheet.denominator}")
     layout.page_setup(
         size=(sheet.width_mm, sheet.height_mm),
         margins=(MARGIN_MM,) * 4,
@@ -93,29 +63,27 @@ def setup_plot(doc: Drawing, bounds: tuple[float, float, float, float]) -> Sheet
         scale=(1, MM),
         name=f"ISO_{sheet.name}",
     )
-    # Paper limits relative to the plot origin (the printable area's lower left), in metres.
+    # Paper space coordinates are metres from the plot origin, the printable area's
+    # lower left corner (MARGIN_MM in from the sheet's corner).
     layout.dxf.limmin = (-MARGIN_MM * MM, -MARGIN_MM * MM)
     layout.dxf.limmax = ((sheet.width_mm - MARGIN_MM) * MM, (sheet.height_mm - MARGIN_MM) * MM)
-    usable_w = (sheet.width_mm - 2 * MARGIN_MM) * MM
-    usable_h = (sheet.height_mm - 2 * MARGIN_MM) * MM
     main = layout.main_viewport()
     if main is not None:
         main.dxf.layer = NOPLOT
+    # The viewport is the whole sheet, so that the frame at the margin lies inside it.
     layout.add_viewport(
-        center=(usable_w / 2, usable_h / 2),
-        size=(usable_w, usable_h),
-        view_center_point=(cx, cy),
-        view_height=usable_h * sheet.denominator,
+        center=((sheet.width_mm / 2 - MARGIN_MM) * MM, (sheet.height_mm / 2 - MARGIN_MM) * MM),
+        size=(sheet.width_mm * MM, sheet.height_mm * MM),
+        view_center_point=sheet.to_model(sheet.width_mm / 2, sheet.height_mm / 2),
+        view_height=sheet.height_mm * MM * sheet.denominator,
         dxfattribs={"layer": NOPLOT},
     )
-    # LibreCAD: paper size ($PLIMMIN/$PLIMMAX, copied from the layout's limits on save),
-    # scale, and the drawing's origin on the paper so that the map is centred.
-    paper_w, paper_h = sheet.width_mm * MM, sheet.height_mm * MM
-    doc.header["$PSVPSCALE"] = sheet.scale
-    k = sheet.scale
-    doc.header["$PINSBASE"] = (
-        (paper_w - width * k) / 2 - (cx - width / 2) * k,
-        (paper_h - height * k) / 2 - (cy - height / 2) * k,
-        0.0,
+    add_title_block(doc, sheet, name, north, escape)
+    k = sheet.m_per_mm
+    doc.modelspace().add_blockref(
+        TITLE_BLOCK, sheet.origin, dxfattribs={"layer": TITLE, "xscale": k, "yscale": k}
     )
-    return sheet
+    # LibreCAD: paper size ($PLIMMIN/$PLIMMAX, copied from the layout's limits on save),
+    # scale, and where the drawing's origin lands on the paper (metres from its corner).
+    doc.header["$PSVPSCALE"] = sheet.scale
+    doc.header["$PINSBASE"] = (-sheet.origin[0] * sheet.scale, -sheet.origin[1] * sheet.scale, 0.0)

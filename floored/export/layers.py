@@ -27,10 +27,14 @@ class Layer:
 
 
 WALL = "A-WALL"
+WALL_PATT = "A-WALL-PATT"
+WALL_CNTR = "A-WALL-CNTR"
 DOOR = "A-DOOR"
 HALL = "A-AREA-HALL"
 ROOM = "A-AREA-ROOM"
 TEXT = "A-ANNO-TEXT"
+ROOM_TAG = "A-AREA-IDEN"
+TITLE = "A-ANNO-TTLB"
 LANDMARK = "A-ANNO-LMRK"
 TRACE = "A-ANNO-TRCE"
 NOPLOT = "G-ANNO-NPLT"
@@ -38,11 +42,22 @@ NOPLOT = "G-ANNO-NPLT"
 LAYERS: dict[str, Layer] = {
     layer.name: layer
     for layer in (
-        Layer(WALL, "Walls", aci=7, lineweight=50),
+        Layer(WALL, "Walls: the outline of each wall run", aci=7, lineweight=35),
+        Layer(WALL_PATT, "Walls: solid fill", aci=8, lineweight=0),
+        Layer(
+            WALL_CNTR,
+            "The plan's wall lines (estimated wall faces); not plotted",
+            aci=9,
+            lineweight=13,
+            on=False,
+            plot=False,
+        ),
         Layer(DOOR, "Doors: leaf and swing", aci=3, lineweight=25),
         Layer(HALL, "Hallway area boundaries", aci=8, linetype="DASHED", lineweight=18),
         Layer(ROOM, "Room area boundaries", aci=5, lineweight=25),
-        Layer(TEXT, "Room labels: id and area", aci=7, lineweight=18),
+        Layer(TEXT, "Room labels: number, name and area", aci=7, lineweight=18),
+        Layer(ROOM_TAG, "Room tags: ROOM blocks with the schedule's attributes", aci=7),
+        Layer(TITLE, "Sheet frame, title block, north arrow and scale bar", aci=7),
         Layer(LANDMARK, "Posters and other landmarks", aci=6, lineweight=18),
         Layer(
             TRACE,

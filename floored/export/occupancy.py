@@ -142,17 +142,25 @@ def free_space(
     if not hall.is_empty:
         hall = hall.buffer(JOIN / 2, join_style="mitre").buffer(-JOIN / 2, join_style="mitre")
     space = FreeSpace(hall)
-    for rid, geom in rooms.items():
-        if geom.is_empty:  # a room outline of no area: nothing to free or wall
-            continue
-        near = _near(hall, geom) if not hall.is_empty else hall
-        cell = geom.difference(near) if not near.is_empty else geom
-        # Slivers and spikes (a room outline that runs out along a wall and back) have
-        # no room in them for a door or a robot: an opening by HALLWAY_JOIN drops them.
-        parts = polygon_parts(_opened(cell)) or polygon_parts(cell)
+    # A room outline of no area has nothing to free or wall.
+    items = [(rid, geom) for rid, geom in rooms.items() if not geom.is_empty]
+    if not items:
+        return space
+    # The overlays run over all rooms at once (shapely's array functions), which halves
+    # the layout of a 500-room floor; the results are the per-room ones.
+    geoms = np.array([geom for _, geom in items], dtype=object)
+    nears = np.array([_near(hall, g) if not hall.is_empty else hall for g in geoms], dtype=object)
+    empty = shapely.is_empty(nears)
+    cells = geoms.copy()
+    cells[~empty] = shapely.difference(geoms[~empty], nears[~empty])
+    # Slivers and spikes (a room outline that runs out along a wall and back) have
+    # no room in them for a door or a robot: an opening by HALLWAY_JOIN drops them.
+    opened = _opened(cells)
+    for (rid, _geom), cell, near, open_cell in zip(items, cells, nears, opened, strict=True):
+        parts = polygon_parts(open_cell) or polygon_parts(cell)
         if not parts:
             continue
-        space.rooms[rid] = union(parts)
+        space.rooms[rid] = parts[0] if len(parts) == 1 else union(parts)
         for did in doors_of.get(rid, ()):
             if did not in doors:
                 continue
@@ -173,9 +181,10 @@ def _near(hall: BaseGeometry, geom: BaseGeometry) -> BaseGeometry:
     return part if part.is_valid else shapely.make_valid(part)
 
 
-def _opened(geom: BaseGeometry) -> BaseGeometry:
-    """``geom`` without the parts narrower than twice HALLWAY_JOIN."""
-    return geom.buffer(-HALLWAY_JOIN, join_style="mitre").buffer(HALLWAY_JOIN, join_style="mitre")
+def _opened(geoms: np.ndarray) -> np.ndarray:
+    """Each of ``geoms`` without its parts narrower than twice HALLWAY_JOIN."""
+    kw = {"quad_segs": 16, "join_style": "mitre"}
+    return shapely.buffer(shapely.buffer(geoms, -HALLWAY_JOIN, **kw), HALLWAY_JOIN, **kw)
 
 
 def _opening(
@@ -196,8 +205,16 @@ def _opening(
     n = max(8, math.ceil(length / STEP))
     s = np.arange(n) * (length / n)
     xy = np.column_stack([np.interp(s, along, ring[:, 0]), np.interp(s, along, ring[:, 1])])
-    pts = shapely.points(xy)
-    near = shapely.dwithin(hall, pts, DOOR_REACH)
+    # Only the points within DOOR_REACH of the hallways' box can be within reach of them
+    # (most of a room's outline is not): GEOS tests just those, exactly.
+    xmin, ymin, xmax, ymax = hall.bounds
+    gap = np.hypot(
+        np.maximum(np.maximum(xmin - xy[:, 0], xy[:, 0] - xmax), 0.0),
+        np.maximum(np.maximum(ymin - xy[:, 1], xy[:, 1] - ymax), 0.0),
+    )
+    near = np.zeros(n, dtype=bool)
+    maybe = np.flatnonzero(gap <= DOOR_REACH * (1 + 1e-9))
+    near[maybe] = shapely.dwithin(hall, shapely.points(xy[maybe]), DOOR_REACH)
     if not near.any():
         return None
     x, y, width = door
@@ -222,7 +239,7 @@ def _opening(
     line_xy = xy[idx]
     if len(line_xy) < 2:  # a single point of contact: a short stub across it
         line_xy = np.array([xy[(centre - 1) % n], xy[(centre + 1) % n]])
-    depth = float(shapely.distance(hall, pts[idx]).max()) + wall
+    depth = float(shapely.distance(hall, shapely.points(xy[idx])).max()) + wall
     return Opening(rid, did, LineString(line_xy), depth)
 
 

@@ -89,7 +89,11 @@ class Point:
 
 @dataclass(frozen=True)
 class Text:
-    """Lines of text centred at ``at``, ``height`` metres tall per line."""
+    """Lines of text centred at ``at``, ``height`` metres tall per line.
+
+    ``fields`` are (tag, value) pairs a CAD backend keeps as the label's attributes (a
+    room tag's NUMBER, NAME, USE and AREA); the raster backends draw only ``lines``.
+    """
 
     layer: str
     source: str
@@ -97,6 +101,7 @@ class Text:
     lines: tuple[str, ...]
     height: float
     style: Style = field(default=Style())
+    fields: tuple[tuple[str, str], ...] = ()
 
 
 Primitive = Polygon | Polyline | Line | Circle | Door | Point | Text

@@ -1,5 +1,9 @@
 """GeoJSON export of the current map (FORMAT.md section 2, RFC 7946).
 
+Rooms carry their ``name``, ``number`` and ``use`` and doors their ``door_width`` (metres)
+and ``door_type`` as properties when they are set (:mod:`floored.model.attributes`), so
+a GIS user gets the survey's attributes, not only its shapes.
+
 Without ``georef`` the coordinates stay local metres and the collection says so with the
 foreign member ``"floored:frame": "local-m"`` and, for GDAL (and so QGIS), with the
 legacy GeoJSON 2008 ``"crs"`` member naming a local engineering CRS in metres
@@ -25,7 +29,14 @@ from floored.errors import InputError, OutputError
 from floored.geometry import circle_ring
 from floored.io.atomic import write_bytes_atomic
 from floored.mapping import current_map
-from floored.model import Document
+from floored.model import Document, Landmark
+from floored.model.attributes import (
+    DOOR_TYPE_KEY,
+    DOOR_WIDTH_KEY,
+    door_type,
+    door_width,
+    room_attributes,
+)
 
 CIRCLE_VERTICES = 72
 
@@ -60,8 +71,11 @@ def parse_georef(text: str) -> dict[str, float]:
     return {"origin_lon": lon, "origin_lat": lat, "rotation_deg": bearing}
 
 
-class _Frame:
-    """Local metres to output coordinates."""
+class GeoFrame:
+    """Local metres to output coordinates: WGS 84 longitude and latitude with a georef
+    (the local tangent plane at its origin, turned by its bearing), else the metres
+    themselves. The one projection of every GIS export (GeoJSON, GeoPackage, IMDF, OSM)
+    and of the editor's georeference dialog."""
 
     def __init__(self, georef: dict[str, float] | None):
         self.georef = georef
@@ -108,6 +122,58 @@ class _Frame:
         }
 
 
+def georef_from_control_points(
+    a_xy: tuple[float, float],
+    a_lonlat: tuple[float, float],
+    b_xy: tuple[float, float],
+    b_lonlat: tuple[float, float],
+) -> dict[str, float]:
+    """The ``georef`` that puts local point ``a_xy`` at ``a_lonlat`` (longitude,
+    latitude) and turns the plan so that ``b_xy`` lies towards ``b_lonlat``: the inverse
+    of :class:`GeoFrame` for two control points (origin and bearing; the plan keeps its
+    metres). Iterates because the metres per degree are taken at the origin."""
+    (ax, ay), (bx, by) = a_xy, b_xy
+    if math.hypot(bx - ax, by - ay) < 1e-6:
+        raise InputError("the two control points are at the same local place")
+    georef = {"origin_lon": a_lonlat[0], "origin_lat": a_lonlat[1], "rotation_deg": 0.0}
+    for _ in range(4):
+        f = GeoFrame(georef)
+        east = (b_lonlat[0] - a_lonlat[0]) * f.m_per_deg_lon
+        north = (b_lonlat[1] - a_lonlat[1]) * f.m_per_deg_lat
+        if math.hypot(east, north) < 1e-6:
+            raise InputError("the two control points are at the same place on Earth")
+        rot = math.atan2(by - ay, bx - ax) - math.atan2(north, east)
+        c, s = math.cos(rot), math.sin(rot)
+        origin_east, origin_north = -(ax * c + ay * s), -(-ax * s + ay * c)
+        georef = {
+            "origin_lon": a_lonlat[0] + origin_east / f.m_per_deg_lon,
+            "origin_lat": a_lonlat[1] + origin_north / f.m_per_deg_lat,
+            "rotation_deg": math.degrees(rot) % 360.0,
+        }
+    return georef
+
+
+def door_properties(lm: Landmark) -> dict[str, Any]:
+    """A door's ``door_width`` (metres) and ``door_type``, each only when set and valid
+    (:mod:`floored.model.attributes`): a property never claims the 0.9 m default."""
+    props: dict[str, Any] = {}
+    if lm.extra.get(DOOR_WIDTH_KEY) is not None and door_width(lm) == _number(
+        lm.extra[DOOR_WIDTH_KEY]
+    ):
+        props[DOOR_WIDTH_KEY] = door_width(lm)
+    kind = door_type(lm)
+    if kind is not None:
+        props[DOOR_TYPE_KEY] = kind
+    return props
+
+
+def _number(value: Any) -> float | None:
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        return None
+
+
 def _feature(geometry: dict[str, Any] | None, layer: str, fid: str, **props: Any) -> dict[str, Any]:
     return {
         "type": "Feature",
@@ -119,8 +185,9 @@ def _feature(geometry: dict[str, Any] | None, layer: str, fid: str, **props: Any
 def map_feature_collection(doc: Document) -> dict[str, Any]:
     """The FeatureCollection of the document's current map."""
     m = current_map(doc)
-    frame = _Frame(doc.georef)
+    frame = GeoFrame(doc.georef)
     kinds = {lm.id: lm.kind for lm in doc.landmarks}
+    doors = {lm.id: door_properties(lm) for lm in doc.landmarks if lm.kind == "door"}
     features = []
     for h in m.hallways:
         features.append(_feature(frame.polygon(h.polygon, h.holes), "hallway", h.id))
@@ -130,7 +197,11 @@ def map_feature_collection(doc: Document) -> dict[str, Any]:
             if r.circle is not None
             else r.polygon
         )
-        features.append(_feature(frame.polygon(ring), "room", r.id, shape=r.shape, door=r.door))
+        features.append(
+            _feature(
+                frame.polygon(ring), "room", r.id, shape=r.shape, door=r.door, **room_attributes(r)
+            )
+        )
     for w in m.walls:
         geom = {"type": "LineString", "coordinates": frame.coords(np.array([w.a, w.b]))}
         features.append(_feature(geom, "wall", w.id, landmarks=list(w.landmarks)))
@@ -143,6 +214,7 @@ def map_feature_collection(doc: Document) -> dict[str, Any]:
                 e.id,
                 kind=kinds.get(e.id, "other"),
                 phi=float(np.mod(e.phi, np.pi)),
+                **doors.get(e.id, {}),
             )
         )
     for c in m.corners:

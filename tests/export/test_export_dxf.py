@@ -87,7 +87,7 @@ def test_every_vertex_matches_the_map_to_a_millimetre(floor, dxf_path):
         for got, want in zip(got_rings[key], rings, strict=True):
             assert _ring_close(got, want), key
     walls = {w.id: w for w in m.walls}
-    lines = msp.query(f"LINE[layer=='{L.WALL}']")
+    lines = msp.query(f"LINE[layer=='{L.WALL_CNTR}']")  # the plan's walls, unplotted
     assert len(lines) == len(walls)
     for e in lines:
         w = walls[_source(e)]
@@ -103,7 +103,7 @@ def test_every_vertex_matches_the_map_to_a_millimetre(floor, dxf_path):
 def test_doors_are_rotated_inserts_of_the_door_block(floor, dxf_path):
     doc = ezdxf.readfile(dxf_path)
     assert "DOOR" in doc.blocks
-    inserts = {_source(e): e for e in doc.modelspace().query("INSERT")}
+    inserts = {_source(e): e for e in doc.modelspace().query("INSERT[name=='DOOR']")}
     estimates = {e.id: e for e in floor.map.landmarks}
     assert set(inserts) == {"L1", "L2", "L3"}
     for lid, ins in inserts.items():
@@ -174,14 +174,21 @@ def test_ogrinfo_reads_every_layer_and_entity(floor, dxf_path):
     summary = _ogrinfo("-ro", "-al", "-so", str(dxf_path))
     counts = dict(re.findall(r"Layer name: (\S+)\s.*?Feature Count: (\d+)", summary, re.S))
     m = floor.map
+    dxf = ezdxf.readfile(dxf_path).modelspace()
+    runs = len(dxf.query(f"HATCH[layer=='{L.WALL_PATT}']"))
+    assert runs >= 1
     want = Counter(
         {
             L.HALL: sum(1 + len(h.holes) for h in m.hallways),
             L.ROOM: len(m.rooms),
-            L.WALL: len(m.walls),
+            L.WALL: len(dxf.query(f"LWPOLYLINE[layer=='{L.WALL}']")),  # run outlines
+            L.WALL_PATT: runs,
+            L.WALL_CNTR: len(m.walls),
             L.DOOR: 3,
             L.LANDMARK: 2,
             L.TEXT: len(m.rooms),
+            L.ROOM_TAG: len(m.rooms),
+            L.TITLE: 1,
             L.TRACE: len(floor.traces),
         }
     )
@@ -195,20 +202,57 @@ def test_ogrinfo_reads_every_layer_and_entity(floor, dxf_path):
         ("R2", "40.0 m²"),
         ("R3", f"{math.pi * 9:.1f} m²"),
     ]
+    # GDAL reads the room tags' ATTRIBs: the room schedule, as a GIS sees it.
+    tags = re.findall(r"^\s+BlockAttributes \(StringList\) = \(4:(.*)\)$", full, re.M)
+    assert sorted(tags) == [
+        "NUMBER R1,NAME ,USE ,AREA 30.0",
+        "NUMBER R2,NAME ,USE ,AREA 40.0",
+        f"NUMBER R3,NAME ,USE ,AREA {math.pi * 9:.1f}",
+    ]
 
 
-@pytest.mark.skipif(shutil.which("librecad") is None, reason="LibreCAD is not installed")
-def test_librecad_prints_the_drawing_on_paper_not_at_1_to_1(dxf_path, tmp_path):
+def _print(dxf_path: Path, folder: Path) -> Path:
+    """``librecad dxf2pdf`` of the drawing: the PDF's path."""
     env = {**os.environ, "QT_QPA_PLATFORM": "offscreen"}
     # LibreCAD 2.2 ignores -o; -t names the folder for <name>.pdf.
     subprocess.run(
-        ["librecad", "dxf2pdf", "-t", str(tmp_path), str(dxf_path)],
+        ["librecad", "dxf2pdf", "-t", str(folder), str(dxf_path)],
         check=True,
         capture_output=True,
         env=env,
         timeout=120,
     )
-    pdf = (tmp_path / f"{dxf_path.stem}.pdf").read_bytes()
+    return folder / f"{dxf_path.stem}.pdf"
+
+
+def _page(pdf: Path, dpi: int, crop: tuple[int, int, int, int] | None = None) -> np.ndarray:
+    """The PDF's first page rendered by poppler's pdftoppm, grey, ``dpi`` pixels per inch;
+    ``crop`` (x, y, width, height in pixels from the top left) renders only that part."""
+    area = [a for k, v in zip("xyWH", crop or ()) for a in (f"-{k}", str(v))]
+    out = pdf.with_name(f"{pdf.stem}-{dpi}")
+    subprocess.run(
+        ["pdftoppm", "-r", str(dpi), "-gray", "-png", "-singlefile", *area, str(pdf), str(out)],
+        check=True,
+        timeout=60,
+    )
+    return cv2.imread(str(out.with_suffix(".png")), cv2.IMREAD_GRAYSCALE)
+
+
+def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
+    """(first, last) index of each run of True in a 1-D mask."""
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], mask.astype(int), [0]])))
+    return list(zip(edges[::2], edges[1::2] - 1))
+
+
+needs_librecad = pytest.mark.skipif(
+    shutil.which("librecad") is None or shutil.which("pdftoppm") is None,
+    reason="LibreCAD and poppler-utils (scripts/system-packages.txt) are not installed",
+)
+
+
+@needs_librecad
+def test_librecad_prints_the_drawing_on_paper_not_at_1_to_1(dxf_path, tmp_path):
+    pdf = _print(dxf_path, tmp_path).read_bytes()
     box = re.search(rb"/MediaBox\s*\[\s*([\d.]+)\s+([\d.]+)\s+([\d.]+)\s+([\d.]+)", pdf)
     assert box is not None
     width_mm = (float(box.group(3)) - float(box.group(1))) / 72 * 25.4
@@ -216,22 +260,50 @@ def test_librecad_prints_the_drawing_on_paper_not_at_1_to_1(dxf_path, tmp_path):
     # The 44 m x 15 m floor fits A2 at 1:100; without the plot variables the page was
     # 594 m x 420 m and the floor printed at 1:1.
     assert (width_mm, height_mm) == (pytest.approx(594, abs=1), pytest.approx(420, abs=1))
-    if shutil.which("pdftoppm"):  # poppler-utils: measure the printed floor itself
-        subprocess.run(
-            [
-                "pdftoppm",
-                "-r",
-                "127",
-                "-gray",
-                "-png",
-                str(tmp_path / "floor.pdf"),
-                str(tmp_path / "page"),
-            ],
-            check=True,
-            timeout=60,
-        )
-        page = cv2.imread(str(next(tmp_path.glob("page*.png"))), cv2.IMREAD_GRAYSCALE)
-        ys, xs = np.nonzero(page < 200)
-        px_per_mm = 127 / 25.4
-        assert (xs.max() - xs.min()) / px_per_mm == pytest.approx(440, abs=2)  # 44 m at 1:100
-        assert (ys.max() - ys.min()) / px_per_mm == pytest.approx(150, abs=2)  # 15 m
+    page = _page(tmp_path / "floor.pdf", 127)
+    px_per_mm = 127 / 25.4
+    ys, xs = np.nonzero(page < 200)
+    # The sheet frame, 10 mm in from the paper's edges.
+    assert (xs.max() - xs.min()) / px_per_mm == pytest.approx(574, abs=1)
+    assert (ys.max() - ys.min()) / px_per_mm == pytest.approx(400, abs=1)
+    # The floor inside it, above the title band: 44 m x 15 m at 1:100, plus half a
+    # 0.15 m wall on each side.
+    inner = page[
+        int(15 * px_per_mm) : int((420 - 55) * px_per_mm),
+        int(15 * px_per_mm) : -int(15 * px_per_mm),
+    ]
+    ys, xs = np.nonzero(inner < 200)
+    assert (xs.max() - xs.min()) / px_per_mm == pytest.approx(441.5, abs=1.5)
+    assert (ys.max() - ys.min()) / px_per_mm == pytest.approx(151.5, abs=1.5)
+
+
+@needs_librecad
+@pytest.mark.parametrize("scale", ["1:100", "1:50"])
+def test_printed_room_tags_are_2_5_mm_high(floor, tmp_path, scale):
+    """Measured on LibreCAD's PDF rendered at 1200 dpi: LibreCAD draws text as strokes
+    of its own vector font (``pdftotext -bbox`` finds no words), so the height is the
+    first tag line's ("R1": capitals and a digit, no descenders) ink, less one stroke
+    width (half a stroke of ink above and below the glyphs' centre lines)."""
+    (dxf_path,) = export_document(floor, "dxf", tmp_path / "tags.dxf", scale=scale)
+    dpi = 1200
+    px_per_mm = dpi / 25.4
+    doc = ezdxf.readfile(dxf_path)
+    (title,) = doc.modelspace().query("INSERT[name=='TITLE']")
+    origin, k = title.dxf.insert, title.dxf.xscale  # the sheet's corner, metres per mm
+    sheet_h = doc.layouts.get(f"Plan 1-{scale[2:]}").dxf_layout.dxf.paper_height
+    label = next(t for t in doc.modelspace().query("MTEXT") if _source(t) == "R1")
+    x_mm = (label.dxf.insert.x - origin.x) / k
+    y_mm = sheet_h - (label.dxf.insert.y - origin.y) / k  # from the page's top
+    crop = (round((x_mm - 12) * px_per_mm), round((y_mm - 8) * px_per_mm), 0, 0)
+    crop = (*crop[:2], round(24 * px_per_mm), round(16 * px_per_mm))
+    window = _page(_print(dxf_path, tmp_path), dpi, crop) < 128
+    lines = _runs(window.any(axis=1))
+    assert len(lines) == 2, lines  # "R1" and "30.0 m²"
+    first, last = lines[0]
+    ink = last - first + 1
+    stroke = min(b - a + 1 for a, b in _runs(window[(first + last) // 2]))
+    height_mm = (ink - stroke) / px_per_mm
+    print(
+        f"{scale}: room tag text {height_mm:.3f} mm high on paper (stroke {stroke / px_per_mm:.3f} mm)"
+    )
+    assert height_mm == pytest.approx(2.5, rel=0.10)
