@@ -71,6 +71,7 @@ class MapCanvas(QGraphicsView):
         self._band = QRubberBand(QRubberBand.Shape.Rectangle, self.viewport())
         self._space = False
         self.scale_bar = ScaleBar(self)
+        self.north_arrow = NorthArrow(self)
         self.measure = MeasureTool(scene, self)
         """The Measure tool: while it is on, the left button measures (see :mod:`measure`)."""
         self.measure.activeChanged.connect(self._on_measure_active)  # a method: no cycle
@@ -108,18 +109,24 @@ class MapCanvas(QGraphicsView):
         self._scale_changed()
 
     def frame(self, rect: QRectF, min_span: float = 14.0) -> None:
-        """Zoom to a proposal or element: fit it with room around, never closer than
-        ``min_span`` metres across, and keep the zoom when it already fits comfortably."""
+        """Bring a proposal or element into view without losing the floor: nothing
+        moves when it is in view already; when it fits at this zoom the view pans just
+        enough to show it and keeps the zoom; only a selection larger than the view
+        zooms out to fit it (never closer than ``min_span`` metres across)."""
+        visible = self.visible_rect()
+        pad = max(visible.width(), visible.height()) * 0.04
+        inner = visible.adjusted(pad, pad, -pad, -pad)
+        if all(_shift(*span) == 0.0 for span in _spans(rect, inner)):
+            return  # in view already (a point too, which QRectF.contains never holds)
+        if rect.width() <= inner.width() and rect.height() <= inner.height():
+            dx = _shift(rect.left(), rect.right(), inner.left(), inner.right())
+            dy = _shift(rect.top(), rect.bottom(), inner.top(), inner.bottom())
+            centre = visible.center()
+            self.centerOn(QPointF(centre.x() + dx, centre.y() + dy))
+            return
         span = max(rect.width(), rect.height(), min_span)
         target = QRectF(rect.center().x() - span / 2, rect.center().y() - span / 2, span, span)
-        visible = self.visible_rect()
-        if (
-            visible.contains(rect)
-            and max(rect.width(), rect.height()) * 4 > min(visible.width(), visible.height()) * 0.15
-        ):
-            self.centerOn(rect.center())
-            return
-        self.fit(target.adjusted(-span * 0.4, -span * 0.4, span * 0.4, span * 0.4), margin=0)
+        self.fit(target.adjusted(-span * 0.15, -span * 0.15, span * 0.15, span * 0.15), margin=0)
 
     def zoom_to(self, rect: QRectF, margin: float = 0.3, min_span: float = 24.0) -> None:
         """Zoom to ``rect`` (a problem's bounds) with ``margin`` of its size on every
@@ -310,6 +317,25 @@ class MapCanvas(QGraphicsView):
     def resizeEvent(self, event: QResizeEvent) -> None:
         super().resizeEvent(event)
         self.scale_bar.place()
+        self.north_arrow.place()
+
+
+def _spans(rect: QRectF, inner: QRectF) -> tuple[tuple[float, float, float, float], ...]:
+    """(lo, hi, inner lo, inner hi) along x and along y, for :func:`_shift`."""
+    return (
+        (rect.left(), rect.right(), inner.left(), inner.right()),
+        (rect.top(), rect.bottom(), inner.top(), inner.bottom()),
+    )
+
+
+def _shift(lo: float, hi: float, inner_lo: float, inner_hi: float) -> float:
+    """How far to move a window [inner_lo, inner_hi] so that [lo, hi] (no longer than
+    it) lies inside it: the least move, 0 when it is inside already."""
+    if lo < inner_lo:
+        return lo - inner_lo
+    if hi > inner_hi:
+        return hi - inner_hi
+    return 0.0
 
 
 class ScaleBar(QWidget):
@@ -379,4 +405,69 @@ class ScaleBar(QWidget):
             QPointF(x + length + fm.horizontalAdvance(label) / 2 + 14, y),
             f"grid {self.canvas.grid_step():g} m",
         )
+        painter.end()
+
+
+class NorthArrow(QWidget):
+    """A north arrow pinned to the canvas's top-right corner, turned by the document's
+    georeference (hidden without one: the plan's +y is not north then). Pinned like
+    :class:`ScaleBar`, a child of the view above its viewport."""
+
+    MARGIN = 10
+    SIZE = 46
+
+    def __init__(self, canvas: MapCanvas):
+        super().__init__(canvas)
+        self.canvas = canvas
+        self.setObjectName("north_arrow")
+        self.setAttribute(Qt.WidgetAttribute.WA_TransparentForMouseEvents)
+        self.setFocusPolicy(Qt.FocusPolicy.NoFocus)
+        self.bearing: float | None = None
+        """Degrees clockwise from north to the plan's +y (``georef.rotation_deg``)."""
+        self.setFixedSize(self.SIZE, self.SIZE + 14)
+        self.hide()
+
+    def set_bearing(self, bearing: float | None) -> None:
+        """Point north for a plan whose +y is at ``bearing``; None hides the arrow."""
+        self.bearing = bearing
+        self.setVisible(bearing is not None)
+        self.setToolTip(
+            f"North · the plan's +y is at a bearing of {bearing:.1f}°"
+            if bearing is not None
+            else ""
+        )
+        self.place()
+        self.update()
+
+    def screen_angle(self) -> float:
+        """Degrees clockwise on screen from up to north (0 without a georeference)."""
+        return -(self.bearing or 0.0)
+
+    def place(self) -> None:
+        vp = self.canvas.viewport().geometry()
+        self.move(vp.right() - self.MARGIN - self.width() + 1, vp.top() + self.MARGIN)
+        self.raise_()
+
+    def paintEvent(self, _event: QPaintEvent) -> None:
+        painter = QPainter(self)
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+        r = self.SIZE / 2
+        painter.setPen(QPen(QColor(0, 0, 0, 40), 1.0))
+        painter.setBrush(QColor(255, 255, 255, 230))
+        painter.drawEllipse(QPointF(r, r), r - 1, r - 1)
+        painter.translate(r, r)
+        painter.rotate(self.screen_angle())
+        dark = QColor(40, 40, 44)
+        tip, half = r - 6, 7.0
+        painter.setPen(QPen(dark, 1.2))
+        painter.setBrush(dark)
+        painter.drawPolygon([QPointF(0, -tip), QPointF(half, tip * 0.55), QPointF(0, tip * 0.25)])
+        painter.setBrush(QColor(255, 255, 255))
+        painter.drawPolygon([QPointF(0, -tip), QPointF(-half, tip * 0.55), QPointF(0, tip * 0.25)])
+        painter.resetTransform()
+        font = QFont(self.font())
+        font.setBold(True)
+        painter.setFont(font)
+        painter.setPen(dark)
+        painter.drawText(QRectF(0, self.SIZE - 2, self.SIZE, 16), Qt.AlignmentFlag.AlignCenter, "N")
         painter.end()

@@ -203,3 +203,20 @@ def ask_rotate(parent: QWidget | None) -> float | None:
     dialog = RotateDialog(parent)
     dialog.angle.selectAll()
     return dialog.value() if dialog.exec() == QDialog.DialogCode.Accepted else None
+
+
+def ask_georef(
+    parent: QWidget | None, current: dict[str, float] | None
+) -> tuple[bool, dict[str, float] | None]:
+    """(changed, georef): the document's new georeference (None: remove it), or
+    (False, None) when canceled."""
+    from floored.app.georef_dialog import GeorefDialog
+    from floored.errors import InputError
+
+    dialog = GeorefDialog(current, parent)
+    while dialog.exec() == QDialog.DialogCode.Accepted:
+        try:
+            return True, dialog.georef()
+        except InputError as exc:
+            error(parent, "Georeference", str(exc))
+    return False, None

@@ -25,7 +25,7 @@ from PySide6.QtWidgets import (
 )
 
 from floored.app import style
-from floored.app.items import IGNORE_TRANSFORMS
+from floored.app.items import IGNORE_TRANSFORMS, MarkerItem
 from floored.app.paths import polygon_f
 from floored.model import Room, Wall
 
@@ -45,6 +45,18 @@ class EditSink(Protocol):
     def move_room_vertex(self, room_id: str, index: int, x: float, y: float) -> bool: ...
     def move_wall_end(self, wall_id: str, end: str, x: float, y: float) -> bool: ...
     def move_wall(self, wall_id: str, dx: float, dy: float) -> bool: ...
+
+
+def _snapping(item: QGraphicsItem):  # noqa: ANN202 - a SnapController or None
+    """The scene's snap controller (see :mod:`floored.app.snap_overlay`), if any."""
+    scene = item.scene()
+    return getattr(scene, "snapping", None) if scene is not None else None
+
+
+def _snap_done(item: QGraphicsItem) -> None:
+    snap = _snapping(item)
+    if snap is not None:
+        snap.done()
 
 
 def _dragged(event: QGraphicsSceneMouseEvent) -> bool:
@@ -88,12 +100,17 @@ class Handle(QGraphicsRectItem):
             event.ignore()
 
     def mouseMoveEvent(self, event: QGraphicsSceneMouseEvent) -> None:
-        self.setPos(event.scenePos())
-        self.owner.handle_moved(self, event.scenePos())
+        point = self.owner.snap_handle(self, event.scenePos(), event.modifiers())
+        self.setPos(point)
+        self.owner.handle_moved(self, point)
 
     def mouseReleaseEvent(self, event: QGraphicsSceneMouseEvent) -> None:
         if _dragged(event):
-            self.owner.handle_released(self, event.scenePos())
+            point = self.owner.snap_handle(self, event.scenePos(), event.modifiers())
+            _snap_done(self)
+            self.owner.handle_released(self, point)
+        else:
+            _snap_done(self)
 
 
 def _without_selection_box(option: QStyleOptionGraphicsItem) -> None:
@@ -188,19 +205,32 @@ class RoomItem(QGraphicsPathItem):
         super().mousePressEvent(event)  # selection
         event.accept()
 
+    def _offset(self, event: QGraphicsSceneMouseEvent) -> tuple[float, float]:
+        """The drag's offset in metres, snapped unless snapping is off."""
+        grabbed = event.buttonDownScenePos(Qt.MouseButton.LeftButton)
+        d = event.scenePos() - grabbed
+        snap = _snapping(self)
+        if snap is None:
+            return d.x(), d.y()
+        return snap.room_offset(
+            self.room_id, self.polygon, d.x(), d.y(), grabbed, event.modifiers()
+        )
+
     def mouseMoveEvent(self, event: QGraphicsSceneMouseEvent) -> None:
         if self.editor is None or not _dragged(event):
             return
         for h in self._handles:
             h.hide()
-        self.setPos(event.scenePos() - event.buttonDownScenePos(Qt.MouseButton.LeftButton))
+        self.setPos(QPointF(*self._offset(event)))
 
     def mouseReleaseEvent(self, event: QGraphicsSceneMouseEvent) -> None:
         super().mouseReleaseEvent(event)
         if self.editor is None or event.button() != Qt.MouseButton.LeftButton:
             return
-        d = event.scenePos() - event.buttonDownScenePos(Qt.MouseButton.LeftButton)
-        if not (_dragged(event) and self.editor.move_room(self.room_id, d.x(), d.y())):
+        dragged = _dragged(event)
+        dx, dy = self._offset(event) if dragged else (0.0, 0.0)
+        _snap_done(self)
+        if not (dragged and self.editor.move_room(self.room_id, dx, dy)):
             self.reset_preview()
 
     def reset_preview(self) -> None:
@@ -213,6 +243,16 @@ class RoomItem(QGraphicsPathItem):
             h.setPos(h.start)
 
     # -- grips
+
+    def snap_handle(
+        self, handle: Handle, point: QPointF, modifiers: Qt.KeyboardModifier
+    ) -> QPointF:
+        """Where a dragged corner grip lands (the rotation grip does not snap)."""
+        snap = _snapping(self)
+        if snap is None or handle is self._rotator or handle not in self._handles:
+            return point
+        index = self._handles.index(handle)
+        return snap.room_vertex(self.room_id, self.polygon, index, point, modifiers)
 
     def handle_moved(self, handle: Handle, scene_pos: QPointF) -> None:
         if handle is self._rotator:
@@ -316,18 +356,29 @@ class WallItem(QGraphicsLineItem):
         super().mousePressEvent(event)
         event.accept()
 
+    def _offset(self, event: QGraphicsSceneMouseEvent) -> tuple[float, float]:
+        """The drag's offset in metres, snapped unless snapping is off."""
+        d = event.scenePos() - event.buttonDownScenePos(Qt.MouseButton.LeftButton)
+        snap = _snapping(self)
+        if snap is None:
+            return d.x(), d.y()
+        ends = np.array([self._a, self._b], dtype=np.float64)
+        return snap.wall_offset(self.wall_id, ends, d.x(), d.y(), event.modifiers())
+
     def mouseMoveEvent(self, event: QGraphicsSceneMouseEvent) -> None:
         if self.editor is not None and _dragged(event):
             for h in self._ends:
                 h.hide()
-            self.setPos(event.scenePos() - event.buttonDownScenePos(Qt.MouseButton.LeftButton))
+            self.setPos(QPointF(*self._offset(event)))
 
     def mouseReleaseEvent(self, event: QGraphicsSceneMouseEvent) -> None:
         super().mouseReleaseEvent(event)
         if self.editor is None or event.button() != Qt.MouseButton.LeftButton:
             return
-        d = event.scenePos() - event.buttonDownScenePos(Qt.MouseButton.LeftButton)
-        if not (_dragged(event) and self.editor.move_wall(self.wall_id, d.x(), d.y())):
+        dragged = _dragged(event)
+        dx, dy = self._offset(event) if dragged else (0.0, 0.0)
+        _snap_done(self)
+        if not (dragged and self.editor.move_wall(self.wall_id, dx, dy)):
             self.reset_preview()
 
     def reset_preview(self) -> None:
@@ -338,6 +389,16 @@ class WallItem(QGraphicsLineItem):
         for h in self._ends:
             h.show()
             h.setPos(h.start)
+
+    def snap_handle(
+        self, handle: Handle, point: QPointF, modifiers: Qt.KeyboardModifier
+    ) -> QPointF:
+        """Where a dragged end grip lands."""
+        snap = _snapping(self)
+        if snap is None or handle not in self._ends:
+            return point
+        fixed = self._b if handle is self._ends[0] else self._a
+        return snap.wall_end(self.wall_id, fixed, point, modifiers)
 
     def handle_moved(self, handle: Handle, scene_pos: QPointF) -> None:
         local = self.mapFromScene(scene_pos)
@@ -354,3 +415,34 @@ class WallItem(QGraphicsLineItem):
             end = "a" if handle is self._ends[0] else "b"
             if not self.editor.move_wall_end(self.wall_id, end, scene_pos.x(), scene_pos.y()):
                 self.reset_preview()
+
+
+class DoorItem(MarkerItem):
+    """A door's estimate: a square marker that a click selects (to edit its width and
+    type in the attributes dock); it never moves (doors are evidence)."""
+
+    def __init__(self, landmark_id: str, point: tuple[float, float], phi: float | None):
+        super().__init__(
+            point, "square", style.DOOR, style.rgba(255, 255, 255), size=8, phi=phi, width=1.2
+        )
+        self.landmark_id = landmark_id
+        self.setFlag(QGraphicsItem.GraphicsItemFlag.ItemIsSelectable)
+        self.setAcceptedMouseButtons(Qt.MouseButton.LeftButton)
+        self.setCursor(Qt.CursorShape.PointingHandCursor)
+
+    def boundingRect(self) -> QRectF:
+        r = self.size / 2 + 6  # room for the selection ring
+        return super().boundingRect().united(QRectF(-r, -r, 2 * r, 2 * r))
+
+    def paint(self, painter, option, widget=None) -> None:  # noqa: ANN001 - Qt signature
+        _without_selection_box(option)
+        super().paint(painter, option, widget)
+        if self.isSelected():
+            painter.setPen(QPen(style.SELECTION, 2.2))
+            painter.setBrush(Qt.BrushStyle.NoBrush)
+            painter.drawEllipse(QPointF(0, 0), self.size / 2 + 4, self.size / 2 + 4)
+
+    def itemChange(self, change: QGraphicsItem.GraphicsItemChange, value: object) -> object:
+        if change == QGraphicsItem.GraphicsItemChange.ItemSelectedHasChanged:
+            self.update()
+        return super().itemChange(change, value)

@@ -21,15 +21,52 @@ from shapely.geometry.base import BaseGeometry
 
 from floored.adjust.plan import plan_traces
 from floored.app import style
-from floored.app.edit_items import EditSink, RoomItem, WallItem
+from floored.app.edit_items import DoorItem, EditSink, RoomItem, WallItem
 from floored.app.items import LabelItem, LayerRoot, MarkerItem
+from floored.app.label_placer import Box, Label, place
 from floored.app.paths import geometry_path, geometry_points, polyline_path, ring_path
 from floored.app.samples_item import SamplesItem
 from floored.cues.api import Proposal
-from floored.model import Document, FloorMap
+from floored.model import Document, FloorMap, Room
+from floored.model.attributes import room_attributes
+
+PROPOSAL_DISPLAYS = ("faint", "hidden", "all")
+"""How the proposals other than the selected one are drawn while one is selected."""
+FAINT = 0.22
+"""The opacity of the other proposals when they are drawn faintly."""
 
 DETAIL_SCALE = 9.0
 """Pixels per metre from which landmark and corner labels are shown."""
+
+
+ROOM_PRIORITY = 1e6
+"""Room labels come first, larger rooms before smaller (the priority adds the area)."""
+CORNER_PRIORITY = 1e3
+LANDMARK_PRIORITY = 0.0
+
+
+@dataclass
+class LabelGroup:
+    """Labels shown or hidden together at one model point, the first the most needed."""
+
+    priority: float
+    at: tuple[float, float]
+    items: list[LabelItem]
+    detail: bool = False
+    """A landmark label, shown only from :data:`DETAIL_SCALE`."""
+
+
+def _box(rect: QRectF) -> Box:
+    return (rect.left(), rect.top(), rect.right(), rect.bottom())
+
+
+def _union(boxes: list[Box]) -> Box:
+    return (
+        min(b[0] for b in boxes),
+        min(b[1] for b in boxes),
+        max(b[2] for b in boxes),
+        max(b[3] for b in boxes),
+    )
 
 
 @dataclass
@@ -59,6 +96,12 @@ class MapScene(QGraphicsScene):
         self.addItem(self.problem)
         self.counts: dict[str, int] = {layer.key: 0 for layer in style.LAYERS}
         self.samples: SamplesItem | None = None
+        self.snapping = None
+        self.label_groups: list[LabelGroup] = []
+        """Every label of the map, for :meth:`place_labels`."""
+        self.proposal_display = "faint"
+        """One of :data:`PROPOSAL_DISPLAYS`."""
+        """The :class:`~floored.app.snap_overlay.SnapController` the drags ask, if any."""
         self._data_rect = QRectF()
         self._map_rect = QRectF()
         self._trace_rect = QRectF()
@@ -120,7 +163,10 @@ class MapScene(QGraphicsScene):
         """Draw a floor plan; ``editor`` (None: read only) receives the edits;
         ``kinds`` maps landmark ids to door, poster or other."""
         kinds = kinds or {}
+        if self.snapping is not None:
+            self.snapping.invalidate()
         selected = self.selected_element()
+        selected_door = self.selected_door()
         for key in ("hallways", "rooms", "walls", "landmarks", "corners"):
             self.roots[key].clear()
         self.roots["labels"].clear()
@@ -132,13 +178,20 @@ class MapScene(QGraphicsScene):
             item.setPen(style.HALLWAYS.pen())
             item.setAcceptedMouseButtons(Qt.MouseButton.NoButton)
             item.setToolTip(f"Hallway {h.id}")
+        self.label_groups = []
         for r in fmap.rooms:
             RoomItem(r, editor).setParentItem(self.roots["rooms"])
-            self._room_label(r.id, r.polygon)
+            self._room_label(r)
         for w in fmap.walls:
             WallItem(w, editor).setParentItem(self.roots["walls"])
         for e in fmap.landmarks:
             kind = kinds.get(e.id, "other")
+            if kind == "door" and editor is not None:
+                door = DoorItem(e.id, (e.x, e.y), e.phi)
+                door.setParentItem(self.roots["landmarks"])
+                door.setToolTip(f"Door {e.id} at ({e.x:.2f}, {e.y:.2f}) m: click to edit it")
+                self._landmark_label(e.id, (e.x, e.y))
+                continue
             symbol, colour = {
                 "door": ("square", style.DOOR),
                 "poster": ("diamond", style.POSTER),
@@ -148,9 +201,7 @@ class MapScene(QGraphicsScene):
             )
             marker.setParentItem(self.roots["landmarks"])
             marker.setToolTip(f"{kind.capitalize()} {e.id} at ({e.x:.2f}, {e.y:.2f}) m")
-            LabelItem(
-                e.id, (e.x, e.y), size=7.5, colour=style.rgba(90, 90, 100), offset=(7.0, -9.0)
-            ).setParentItem(self.detail)
+            self._landmark_label(e.id, (e.x, e.y))
         for c in fmap.corners:
             colour = {
                 "accepted": style.STATE_COLOURS["accepted"],
@@ -160,14 +211,16 @@ class MapScene(QGraphicsScene):
             marker = MarkerItem((c.x, c.y), symbol, colour, style.rgba(60, 60, 60), size=10)
             marker.setParentItem(self.roots["corners"])
             marker.setToolTip(f"Corner {c.id}: {c.angle_deg:.1f}° ({c.status})")
-            LabelItem(
+            label = LabelItem(
                 f"{c.angle_deg:.0f}°",
                 (c.x, c.y),
                 size=8.0,
                 bold=True,
                 colour=colour.darker(160),
                 offset=(8.0, 11.0),
-            ).setParentItem(self.roots["labels"])
+            )
+            label.setParentItem(self.roots["labels"])
+            self.label_groups.append(LabelGroup(CORNER_PRIORITY, (c.x, c.y), [label]))
         self.counts.update(
             hallways=len(fmap.hallways),
             rooms=len(fmap.rooms),
@@ -182,21 +235,54 @@ class MapScene(QGraphicsScene):
         self.cache_items()
         if selected is not None:
             self.select_element(*selected)
+        elif selected_door is not None:
+            self.select_door(selected_door)
 
-    def _room_label(self, room_id: str, polygon: np.ndarray) -> None:
-        poly = ShapelyPolygon(polygon)
+    def _room_label(self, room: Room) -> None:
+        """The room's number and name (its id while it has neither) over its area; the
+        larger the room, the sooner it is labelled."""
+        poly = ShapelyPolygon(room.polygon)
         point = poly.representative_point() if poly.is_valid else poly.centroid
         at = (float(point.x), float(point.y))
-        LabelItem(room_id, at, size=9.5, bold=True, offset=(0.0, -6.0)).setParentItem(
-            self.roots["labels"]
-        )
-        LabelItem(
+        names = room_attributes(room)
+        title = " ".join(v for v in (names.get("number"), names.get("name")) if v) or room.id
+        name = LabelItem(title, at, size=9.5, bold=True, offset=(0.0, -6.0))
+        name.setParentItem(self.roots["labels"])
+        area = LabelItem(
             f"{abs(poly.area):.0f} m²",
             at,
             size=7.5,
             colour=style.rgba(110, 100, 90),
             offset=(0.0, 7.0),
-        ).setParentItem(self.roots["labels"])
+        )
+        area.setParentItem(self.roots["labels"])
+        self.label_groups.append(LabelGroup(ROOM_PRIORITY + abs(poly.area), at, [name, area]))
+
+    def _landmark_label(self, ident: str, at: tuple[float, float]) -> None:
+        label = LabelItem(ident, at, size=7.5, colour=style.rgba(90, 90, 100), offset=(7.0, -9.0))
+        label.setParentItem(self.detail)
+        self.label_groups.append(LabelGroup(LANDMARK_PRIORITY, at, [label], detail=True))
+
+    def place_labels(self, pixels_per_metre: float) -> None:
+        """Show the labels that fit at this zoom, by priority (see :mod:`label_placer`):
+        a room's name and area, else its name alone, else nothing; the landmark labels
+        only from :data:`DETAIL_SCALE`. Zooming in brings hidden labels back."""
+        s = pixels_per_metre
+        detail = s >= DETAIL_SCALE
+        groups = [g for g in self.label_groups if detail or not g.detail]
+        labels = []
+        for g in groups:
+            boxes = [_box(item.boundingRect()) for item in g.items]
+            options = [_union(boxes)] + ([boxes[0]] if len(boxes) > 1 else [])
+            labels.append(Label((g.at[0] * s, -g.at[1] * s), g.priority, options))
+        for g in self.label_groups:
+            for item in g.items:
+                item.setVisible(False)
+        for g, option in zip(groups, place(labels)):
+            if option is None:
+                continue
+            for k, item in enumerate(g.items):
+                item.setVisible(option == 0 or k == 0)
 
     def set_proposals(self, marks: list[ReviewMark]) -> None:
         """Draw every listed proposal's geometry in the colour of its state."""
@@ -223,9 +309,24 @@ class MapScene(QGraphicsScene):
         self.counts["proposals"] = len(marks)
         self.cache_items()
 
+    def set_proposal_display(self, display: str) -> None:
+        """Draw the other proposals faintly, not at all, or all in full, while one is
+        selected (with none selected, all are drawn in full)."""
+        if display not in PROPOSAL_DISPLAYS:
+            raise ValueError(f"proposal display {display!r}: one of {PROPOSAL_DISPLAYS}")
+        self.proposal_display = display
+        self._dim_proposals()
+
+    def _dim_proposals(self) -> None:
+        focused = bool(self.highlight.childItems())
+        opacity = {"faint": FAINT, "hidden": 0.0}.get(self.proposal_display, 1.0)
+        self.roots["proposals"].setOpacity(opacity if focused else 1.0)
+
     def set_highlight(self, geom: BaseGeometry | None) -> None:
-        """Outline one proposal's geometry strongly (None clears it)."""
+        """Outline one proposal's geometry strongly (None clears it); the others fade
+        as :attr:`proposal_display` says."""
         self.highlight.clear()
+        self._dim_proposals()
         if geom is None:
             return
         path = geometry_path(geom)
@@ -240,6 +341,7 @@ class MapScene(QGraphicsScene):
             MarkerItem(
                 point, "ring", style.HIGHLIGHT_FILL, style.HIGHLIGHT, size=20, width=2.5
             ).setParentItem(self.highlight)
+        self._dim_proposals()
 
     def set_problem(self, geom: BaseGeometry | None, severity: str = "error") -> None:
         """Outline a validator problem's geometry, hatched in its severity's colour
@@ -296,8 +398,10 @@ class MapScene(QGraphicsScene):
         self.roots[key].setVisible(visible)
 
     def set_scale(self, pixels_per_metre: float) -> None:
-        """Show fine labels only when zoomed in enough to read them."""
+        """Show fine labels only when zoomed in enough to read them, and only the labels
+        that do not collide."""
         self.detail.setVisible(pixels_per_metre >= DETAIL_SCALE)
+        self.place_labels(pixels_per_metre)
 
     def content_rect(self) -> QRectF:
         """What 'fit' frames: the map and the data."""
@@ -318,6 +422,22 @@ class MapScene(QGraphicsScene):
         rooms = [("room", i.room_id) for i in self.selectedItems() if isinstance(i, RoomItem)]
         walls = [("wall", i.wall_id) for i in self.selectedItems() if isinstance(i, WallItem)]
         return sorted(rooms) + sorted(walls)
+
+    def selected_door(self) -> str | None:
+        """The id of the selected door landmark, if one is selected."""
+        for item in self.selectedItems():
+            if isinstance(item, DoorItem):
+                return item.landmark_id
+        return None
+
+    def select_door(self, landmark_id: str) -> bool:
+        """Select a door's marker; False when it is not drawn (read only, or none)."""
+        self.clearSelection()
+        for item in self.roots["landmarks"].childItems():
+            if isinstance(item, DoorItem) and item.landmark_id == landmark_id:
+                item.setSelected(True)
+                return True
+        return False
 
     def select_element(self, kind: str, ident: str) -> bool:
         """Select the room or wall with this id; False when there is none."""

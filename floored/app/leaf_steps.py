@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-from PySide6.QtWidgets import QTreeWidget, QTreeWidgetItem
+from PySide6.QtWidgets import QAbstractItemView, QTreeWidget, QTreeWidgetItem
+
+CENTRE = QAbstractItemView.ScrollHint.PositionAtCenter
 
 
 class LeafSteps:
@@ -16,12 +18,18 @@ class LeafSteps:
         item = self.tree.currentItem()
         return self._leaves.index(item) if item in self._leaves else -1
 
+    def step_to(self, leaf: QTreeWidgetItem) -> None:
+        """Make ``leaf`` current, in the middle of the list when it has to scroll (a row
+        at the very edge reads as cut off)."""
+        self.tree.setCurrentItem(leaf)
+        self.tree.scrollToItem(leaf, CENTRE)
+
     def next(self) -> None:
         """Select the next leaf (the first when none is selected)."""
         if self._leaves:
-            self.tree.setCurrentItem(self._leaves[min(self._index() + 1, len(self._leaves) - 1)])
+            self.step_to(self._leaves[min(self._index() + 1, len(self._leaves) - 1)])
 
     def previous(self) -> None:
         """Select the previous leaf."""
         if self._leaves:
-            self.tree.setCurrentItem(self._leaves[max(self._index() - 1, 0)])
+            self.step_to(self._leaves[max(self._index() - 1, 0)])

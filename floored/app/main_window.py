@@ -23,26 +23,30 @@ from shapely.geometry.base import BaseGeometry
 from shapely.ops import unary_union
 
 from floored.app import dialogs
+from floored.app.attribute_edits import SetDoorAttributes, SetGeoref, set_room_attributes
+from floored.app.attributes_panel import AttributesPanel
 from floored.app.canvas import MapCanvas
 from floored.app.cues_panel import CuesPanel
 from floored.app.editing import Editor
 from floored.app.exports import ExportMenu
 from floored.app.files import AUTOSAVE_MS, FileController
-from floored.app.layers import MapScene, ReviewMark
+from floored.app.layers import PROPOSAL_DISPLAYS, MapScene, ReviewMark
 from floored.app.layers_panel import LayersPanel
+from floored.app.leaf_steps import CENTRE as CENTRE_ROW
 from floored.app.metrics_dock import MetricsPanel
 from floored.app.paths import geometry_rect, objects_geometry
 from floored.app.plugins_dialog import PluginsDialog
 from floored.app.proposals_panel import ProposalsPanel
 from floored.app.session import Session
 from floored.app.settings import Settings
+from floored.app.snap_overlay import SnapController
 from floored.app.validator_dock import Validation, Validator, ValidatorPanel
 from floored.app.window_actions import (
-    SHORTCUTS,
     accept_all_text,
     build_actions,
     build_menus,
     build_toolbar,
+    shortcuts_html,
 )
 from floored.app.workers import CueJob, CueRunner, Evaluator, Pool
 from floored.checks import Problem
@@ -89,6 +93,16 @@ class MainWindow(QMainWindow):
         self.scene = MapScene(self)
         self.canvas = MapCanvas(self.scene, self)
         self.editor = Editor(self.session, self.scene)
+        self.snapping = SnapController(
+            self.session.current_map,
+            lambda: self.canvas.pixels_per_metre,
+            self.canvas.grid_step,
+            self,
+        )
+        self.snapping.attach(self.scene)
+        self.snapping.enabled = self.settings.choice("snap", "on") == "on"
+        display = self.settings.choice("proposal_display", "faint")
+        self.scene.set_proposal_display(display if display in PROPOSAL_DISPLAYS else "faint")
         self.show_before = False
         self._map_dirty = False
         self._truth_copy = None
@@ -105,6 +119,7 @@ class MainWindow(QMainWindow):
         self.proposals_panel = ProposalsPanel()
         self.metrics_panel = MetricsPanel()
         self.validator_panel = ValidatorPanel()
+        self.attributes_panel = AttributesPanel()
         self.undo_view = QUndoView(self.session.stack)
         self.undo_view.setEmptyLabel("<opened>")
         self.undo_view.setObjectName("history")
@@ -126,6 +141,7 @@ class MainWindow(QMainWindow):
             self.resize(width, height)
             self._needs_layout = True  # laid out on showing, at the size it is shown at
         self.session.set_document(Document(), None, title="untitled")
+        self.update_hint()
 
     # ------------------------------------------------------------------ building
 
@@ -143,13 +159,22 @@ class MainWindow(QMainWindow):
             dock.setFloating(False)
             self.removeDockWidget(dock)
         if w < WIDE:
-            for key in ("proposals", "metrics", "cues", "layers", "validator", "history"):
+            for key in (
+                "proposals",
+                "metrics",
+                "cues",
+                "layers",
+                "validator",
+                "history",
+                "attributes",
+            ):
                 self.addDockWidget(right, d[key])
             self.splitDockWidget(d["proposals"], d["metrics"], Qt.Orientation.Vertical)
             self.tabifyDockWidget(d["proposals"], d["cues"])
             self.tabifyDockWidget(d["cues"], d["layers"])
             self.tabifyDockWidget(d["metrics"], d["validator"])
-            self.tabifyDockWidget(d["validator"], d["history"])
+            self.tabifyDockWidget(d["validator"], d["attributes"])
+            self.tabifyDockWidget(d["attributes"], d["history"])
             self._settle()
             column = int(w * (1 - CANVAS_SHARE) * 0.8)
             self.resizeDocks([d["proposals"]], [column], Qt.Orientation.Horizontal)
@@ -164,7 +189,8 @@ class MainWindow(QMainWindow):
             self.splitDockWidget(d["cues"], d["validator"], Qt.Orientation.Vertical)
             self.addDockWidget(right, d["proposals"])
             self.splitDockWidget(d["proposals"], d["metrics"], Qt.Orientation.Vertical)
-            self.tabifyDockWidget(d["metrics"], d["history"])
+            self.tabifyDockWidget(d["metrics"], d["attributes"])
+            self.tabifyDockWidget(d["attributes"], d["history"])
             self._settle()
             self.resizeDocks(
                 [d["layers"], d["proposals"]],
@@ -187,7 +213,9 @@ class MainWindow(QMainWindow):
         d["metrics"].raise_()
         current = self.proposals_panel.tree.currentItem()
         if current is not None:  # the docks changed size: keep the selection in view
-            QTimer.singleShot(0, lambda: self.proposals_panel.tree.scrollToItem(current))
+            QTimer.singleShot(
+                0, lambda: self.proposals_panel.tree.scrollToItem(current, CENTRE_ROW)
+            )
 
     def default_dock_sizes(self) -> None:
         """The default layout (the name ``bench/gui_speed.py`` calls)."""
@@ -219,8 +247,10 @@ class MainWindow(QMainWindow):
         self._dock("proposals", "Proposals", self.proposals_panel, right)
         metrics = self._dock("metrics", "Metrics", self.metrics_panel, right)
         self._dock("validator", "Validator", self.validator_panel, left)
+        attributes = self._dock("attributes", "Attributes", self.attributes_panel, right)
         history = self._dock("history", "History", self.undo_view, right)
-        self.tabifyDockWidget(metrics, history)
+        self.tabifyDockWidget(metrics, attributes)
+        self.tabifyDockWidget(attributes, history)
         metrics.raise_()
         self.setCorner(Qt.Corner.BottomLeftCorner, left)
         self.setCorner(Qt.Corner.BottomRightCorner, right)
@@ -232,6 +262,11 @@ class MainWindow(QMainWindow):
 
     def _build_status(self) -> None:
         bar = self.statusBar()
+        self.hint_label = QLabel("")
+        self.hint_label.setObjectName("tool_hint")
+        self.hint_label.setStyleSheet("color: #555")
+        self.hint_label.setContentsMargins(4, 0, 4, 0)
+        bar.addWidget(self.hint_label, 1)  # hidden while a message shows, as Qt does
         self.selection_label = QLabel("")
         self.mode_label = QLabel("")
         self.zoom_label = QLabel("")
@@ -247,7 +282,7 @@ class MainWindow(QMainWindow):
         s = self.session
         s.changed.connect(self._on_changed)
         s.replaced.connect(self._on_replaced)
-        s.modifiedChanged.connect(self.setWindowModified)
+        s.modifiedChanged.connect(lambda _m: self._update_title())
         s.error.connect(self.show_error_message)
         self.canvas.cursorMoved.connect(
             lambda x, y: self.coords_label.setText(f"x {x:9.2f} m   y {y:9.2f} m")
@@ -258,6 +293,7 @@ class MainWindow(QMainWindow):
         self.scene.selectionChanged.connect(self._on_selection)
         self.canvas.measure.activeChanged.connect(self._on_measure_active)
         self.canvas.measure.measured.connect(self.statusBar().showMessage)
+        self.snapping.snapped.connect(self._on_snapped)
         self.layers_panel.visibilityChanged.connect(self._on_layer_visibility)
         self.cues_panel.runRequested.connect(self.run_cues)
         self.cues_panel.cancelRequested.connect(self.runner.cancel)
@@ -281,6 +317,8 @@ class MainWindow(QMainWindow):
         self.validator.failed.connect(lambda e: self.show_error_message(f"Validator: {e}"))
         self.validator_panel.selected.connect(self._on_problem_selected)
         self.validator_panel.kept.connect(self._on_problem_kept)
+        self.attributes_panel.roomEdited.connect(self.set_room_attribute)
+        self.attributes_panel.doorEdited.connect(self.set_door_attributes)
         self.files.guard = self.may_write
         self.exports.guard = self.may_write
         self.files.recentChanged.connect(self._fill_recent)
@@ -382,10 +420,15 @@ class MainWindow(QMainWindow):
 
     # ------------------------------------------------------------------ refreshing
 
-    def _on_replaced(self) -> None:
-        doc = self.session.doc
+    def _update_title(self) -> None:
+        """``name — floored``, with ``*`` after the name while there are unsaved changes."""
         self.setWindowTitle(f"{self.session.title}[*] — floored")
         self.setWindowModified(self.session.modified)
+
+    def _on_replaced(self) -> None:
+        doc = self.session.doc
+        self._update_title()
+        self._update_north()
         self.runner.cancel()
         self._baselines.clear()
         self.proposals_panel.clear()
@@ -423,7 +466,8 @@ class MainWindow(QMainWindow):
         self._update_mode()
 
     def _on_changed(self) -> None:
-        self.setWindowTitle(f"{self.session.title}[*] — floored")
+        self._update_title()
+        self._update_north()
         self._refresh_review()
         self._update_mode()
         if not self._map_dirty:  # rebuild after the event that caused the change
@@ -440,6 +484,7 @@ class MainWindow(QMainWindow):
         self.scene.set_map(fmap, None if self.show_before else self.editor, kinds)
         self.scene.set_scale(self.canvas.pixels_per_metre)
         self.layers_panel.set_counts(self.scene.counts, self._available)
+        self._show_attributes()
 
     def flush(self) -> None:
         """Apply a pending canvas rebuild now (tests and screenshots call this)."""
@@ -514,12 +559,15 @@ class MainWindow(QMainWindow):
         self.act_after.setChecked(not before)
         self._refresh_map()
         self._update_mode()
+        self.update_hint()
 
     def _on_layer_visibility(self, key: str, visible: bool) -> None:
         self.scene.set_layer_visible(key, visible)
         self.settings.set_layer_visible(key, visible)
 
     def _on_selection(self) -> None:
+        self._show_attributes()
+        self.update_hint()
         selected = self.scene.selected_element()
         for action in (self.act_move_selection, self.act_rotate_selection):
             action.setEnabled(selected is not None)
@@ -538,6 +586,45 @@ class MainWindow(QMainWindow):
             if wall is not None:
                 length = LineString([wall.a, wall.b]).length
                 self.selection_label.setText(f"Wall {ident} · {length:.2f} m")
+
+    def _show_attributes(self) -> None:
+        """The attributes dock shows the one selected room or door."""
+        panel = self.attributes_panel
+        door = self.scene.selected_door()
+        if door is not None:
+            landmark = next((lm for lm in self.session.doc.landmarks if lm.id == door), None)
+            if landmark is not None:
+                panel.show_door(landmark)
+                return
+        selected = self.scene.selected_elements()
+        if len(selected) == 1 and selected[0][0] == "room":
+            fmap = self.session.current_map()
+            room = next((r for r in fmap.rooms if r.id == selected[0][1]), None)
+            if room is not None:
+                panel.show_room(room)
+                return
+        if len(selected) == 1:
+            panel.show_nothing(f"Wall {selected[0][1]}: walls have no attributes")
+        elif selected:
+            panel.show_nothing(f"{len(selected)} elements selected: select one room or door")
+        else:
+            panel.show_nothing()
+
+    def set_room_attribute(self, room_id: str, key: str, value: str) -> bool:
+        """Name, number or use of a room (``""`` clears it), as one undo step."""
+        if self.show_before:
+            self.status("The uncorrected map is read only: switch to After to edit")
+            return False
+        return self.session.push(set_room_attributes(room_id, {key: value}), edit=False)
+
+    def set_door_attributes(self, landmark_id: str, width: float | None, kind: str | None) -> bool:
+        """A door's width (metres; None: the default) and type, as one undo step."""
+        try:
+            command = SetDoorAttributes(landmark_id, width, kind)
+        except ValueError as exc:
+            self.show_error_message(str(exc))
+            return False
+        return self.session.push(command, edit=False)
 
     # ------------------------------------------------------------------ cues
 
@@ -759,14 +846,85 @@ class MainWindow(QMainWindow):
         else:
             self.scene.clearSelection()
 
-    def _on_measure_active(self, on: bool) -> None:
-        if on:
-            self.statusBar().showMessage(
+    def _on_measure_active(self, _on: bool) -> None:
+        self.statusBar().clearMessage()
+        self.update_hint()
+
+    def update_hint(self) -> None:
+        """The status bar's hint for the tool in use and what is selected."""
+        self.hint_label.setText(self.tool_hint())
+
+    def tool_hint(self) -> str:
+        """What the mouse does now, in one line."""
+        if self.canvas.measure.active:
+            return (
                 "Measure: click the start and the end (or drag); a third click starts "
-                "anew; Esc leaves"
+                "anew · Esc leaves"
             )
-        else:
-            self.statusBar().clearMessage()
+        if self.show_before:
+            return "Before: the uncorrected map, read only · B or After shows the current map"
+        free = "Ctrl or Alt while dragging: no snapping" if self.snapping.enabled else "S snaps"
+        if self.scene.selected_door() is not None:
+            return "Door: its width and type are in the Attributes panel · Esc selects nothing"
+        selected = self.scene.selected_elements()
+        if len(selected) > 1:
+            return "Selection: Edit > Move or Rotate selection types a move · Esc selects nothing"
+        if selected and selected[0][0] == "room":
+            return (
+                "Room: drag to move · grips move a corner, the round grip rotates · "
+                f"Delete removes · name it in Attributes · {free}"
+            )
+        if selected:
+            return f"Wall: drag to move · drag an end grip · Delete removes · {free}"
+        return (
+            "Select: click a room, wall or door · drag on empty canvas selects proposals · "
+            "wheel zooms · middle drag pans · M measures"
+        )
+
+    def _update_north(self) -> None:
+        georef = self.session.doc.georef
+        self.canvas.north_arrow.set_bearing(
+            float(georef.get("rotation_deg", 0.0)) if georef is not None else None
+        )
+
+    def edit_georef(self) -> bool:
+        """Edit > Georeference: type an origin and bearing, or two control points."""
+        changed, georef = dialogs.ask_georef(self, self.session.doc.georef)
+        return changed and self.set_georef(georef)
+
+    def set_georef(self, georef: dict[str, float] | None) -> bool:
+        """Set (None: remove) the document's georeference, as one undo step; the north
+        arrow and the GeoJSON export follow it."""
+        if georef == self.session.doc.georef:
+            return False
+        done = self.session.push(SetGeoref(georef), edit=False)
+        if done:
+            self.status(SetGeoref(georef).text)
+        return done
+
+    def set_proposal_display(self, display: str) -> None:
+        """View > Other proposals: faintly, hidden or in full (remembered)."""
+        self.scene.set_proposal_display(display)
+        self.settings.set_choice("proposal_display", display)
+        self.proposal_display_actions[display].setChecked(True)
+
+    def set_snapping(self, on: bool) -> None:
+        """Edit > Snap: whether drags snap (remembered)."""
+        self.snapping.enabled = on
+        self.settings.set_choice("snap", "on" if on else "off")
+        self.update_hint()
+        if self.act_snap.isChecked() != on:
+            self.act_snap.setChecked(on)
+        self.status(
+            "Snapping on: drags snap to vertices, walls, edges, right angles and the grid "
+            "(hold Ctrl or Alt to drag freely)"
+            if on
+            else "Snapping off"
+        )
+
+    def _on_snapped(self, text: str) -> None:
+        if text:
+            self.statusBar().showMessage(f"{text} · hold Ctrl or Alt to drag freely", 3000)
 
     def delete_selected(self) -> None:
         if self.show_before:
@@ -784,10 +942,8 @@ class MainWindow(QMainWindow):
         return dialog
 
     def show_shortcuts(self) -> None:
-        rows = "".join(
-            f"<tr><td><b>{k}</b>&nbsp;&nbsp;</td><td>{v}</td></tr>" for k, v in SHORTCUTS
-        )
-        dialogs.info(self, "Keyboard shortcuts", f"<table>{rows}</table>")
+        """Help > Keyboard shortcuts: read from the window's actions."""
+        dialogs.info(self, "Keyboard shortcuts", shortcuts_html(self))
 
     def show_about(self) -> None:
         from floored import __version__

@@ -33,10 +33,12 @@ from floored.cues.api import Proposal
 ROLE = Qt.ItemDataRole.UserRole
 STATE_TEXT = {
     "pending": "",
-    "accepted": "✓ accepted",
-    "rejected": "✗ rejected",
-    "stale": "⚠ stale",
+    "accepted": "✓",
+    "rejected": "✗",
+    "stale": "⚠",
 }
+"""A symbol, so the sentence gets the width; the colour, the strike-through of a
+rejected one and the row's tooltip say the state in words."""
 STATE_COLOUR = {
     "pending": QColor(40, 40, 40),
     "accepted": QColor(46, 125, 50),
@@ -48,6 +50,16 @@ STALE_HINT = "Its objects changed after the cue ran: run the cue again to accept
 
 def _kind_title(kind: str) -> str:
     return kind.replace("_", " ").strip().capitalize() or "Other"
+
+
+def proposal_tooltip(p: Proposal, state: str) -> str:
+    """A list row's tooltip: the whole sentence (the row may cut it), wrapped, then its
+    state and where it comes from in grey."""
+    return (
+        f"<p style='white-space:pre-wrap'>{html.escape(p.message)}</p>"
+        f"<p style='color:#666'>{state} · {html.escape(p.cue)} · {html.escape(p.kind)} · "
+        f"confidence {p.confidence:.2f}<br>{html.escape(p.key)}</p>"
+    )
 
 
 class ProposalsPanel(LeafSteps, QWidget):
@@ -77,7 +89,8 @@ class ProposalsPanel(LeafSteps, QWidget):
         self.tree = QTreeWidget()
         self.tree.setObjectName("proposals")
         self.tree.setColumnCount(3)
-        self.tree.setHeaderLabels(["Proposal", "Conf.", "State"])
+        self.tree.setHeaderLabels(["Proposal", "Conf.", ""])
+        self.tree.headerItem().setToolTip(2, "State: ✓ accepted, ✗ rejected, ⚠ stale")
         self.tree.setUniformRowHeights(True)
         self.tree.setIndentation(12)
         self.tree.setAlternatingRowColors(True)
@@ -197,7 +210,6 @@ class ProposalsPanel(LeafSteps, QWidget):
                 for p in sorted(group, key=lambda q: -q.confidence):
                     leaf = QTreeWidgetItem([p.message, f"{p.confidence:.2f}", ""])
                     leaf.setData(0, ROLE, p)
-                    leaf.setToolTip(0, f"{p.message}\n{p.key}")
                     leaf.setTextAlignment(
                         1, Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter
                     )
@@ -222,6 +234,9 @@ class ProposalsPanel(LeafSteps, QWidget):
         p: Proposal = item.data(0, ROLE)
         state = self.state(p)
         item.setText(2, STATE_TEXT[state])
+        tip = proposal_tooltip(p, state)
+        for col in range(3):
+            item.setToolTip(col, tip)
         brush = QBrush(STATE_COLOUR[state])
         for col in range(3):
             item.setForeground(col, brush if state != "pending" or col == 2 else QBrush())
@@ -272,7 +287,7 @@ class ProposalsPanel(LeafSteps, QWidget):
     def select(self, proposal: Proposal) -> bool:
         for leaf in self._leaves:
             if leaf.data(0, ROLE) is proposal:
-                self.tree.setCurrentItem(leaf)
+                self.step_to(leaf)
                 return True
         return False
 
@@ -344,7 +359,7 @@ class ProposalsPanel(LeafSteps, QWidget):
         order = self._leaves[i + 1 :] + self._leaves[: max(i, 0)]
         for leaf in order:
             if self.state(leaf.data(0, ROLE)) == "pending":
-                self.tree.setCurrentItem(leaf)
+                self.step_to(leaf)
                 return
 
     # -- review

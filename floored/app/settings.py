@@ -123,6 +123,13 @@ class Settings:
     def set_accept_threshold(self, value: float) -> None:
         self.qsettings.setValue("review/accept_threshold", float(value))
 
+    def choice(self, key: str, default: str) -> str:
+        """A remembered editor choice (``editor/KEY``): snapping, how proposals show."""
+        return str(self.qsettings.value(f"editor/{key}", default))
+
+    def set_choice(self, key: str, value: str) -> None:
+        self.qsettings.setValue(f"editor/{key}", str(value))
+
     def sync(self) -> None:
         """Write pending changes to disk."""
         self.qsettings.sync()

@@ -6,37 +6,78 @@ One QAction per command, shared by its menu entry, its toolbar button and its sh
 from __future__ import annotations
 
 import functools
+import html
 from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 from PySide6.QtCore import Qt
 from PySide6.QtGui import QAction, QActionGroup, QKeySequence
-from PySide6.QtWidgets import QToolBar
+from PySide6.QtWidgets import QMenu, QToolBar, QWidget
 
 from floored.app.icons import icon
 
 if TYPE_CHECKING:
     from floored.app.main_window import MainWindow
 
-SHORTCUTS = (
-    ("A", "accept the selected proposal"),
-    ("R", "reject it"),
-    ("N / Down", "next proposal"),
-    ("P / Up", "previous proposal"),
-    ("Shift+A", "accept all above the confidence"),
-    ("F5", "run all cues"),
-    ("F / Home", "fit the floor"),
+MOUSE = (
     ("Wheel", "zoom about the cursor"),
     ("Middle or right drag, Space+drag", "pan"),
-    ("B", "before / after"),
-    ("Drag a room", "move it; grips move a vertex; the round grip rotates"),
-    ("Delete", "delete the selected room or wall"),
-    ("M", "measure: click two points (or drag) for the distance and angle; Esc leaves"),
-    ("Edit > Move / Rotate selection…", "type a move (m) or a turn (degrees)"),
+    ("Click", "select a room, wall or door (the Attributes panel shows it)"),
+    ("Drag a room or wall", "move it; its grips move a corner or an end; the round grip rotates"),
+    ("Ctrl or Alt while dragging", "no snapping for this drag"),
     ("Drag on empty canvas", "select the proposals it touches (Shift adds); A / R act on all"),
-    ("Ctrl+Z / Ctrl+Shift+Z", "undo / redo"),
-    ("Alt+Shift+V", "show or hide the validator (selecting a problem frames it)"),
 )
+"""What the mouse does: gestures have no actions, so they are listed here; every key is
+read from the window's actions (:func:`shortcut_rows`)."""
+
+
+def action_name(action: QAction) -> str:
+    """An action's name for the shortcuts list: its ``help`` property, else its text
+    without mnemonics and ellipsis."""
+    name = action.property("help")
+    if isinstance(name, str) and name:
+        return name
+    text = action.text().replace("&&", "\0").replace("&", "").replace("\0", "&")
+    return text.replace("…", "").strip()
+
+
+def shortcut_rows(widget: QWidget) -> list[tuple[str, str]]:
+    """(keys, name) of every action of ``widget`` and of its menus that has a shortcut,
+    in the order they were added: the Help > Keyboard shortcuts table, never out of
+    date."""
+    actions: list[QAction] = []
+    for action in [
+        *widget.actions(),
+        *(a for menu in widget.findChildren(QMenu) for a in menu.actions()),
+    ]:
+        if not any(action is seen for seen in actions):  # a menu's and the window's
+            actions.append(action)
+    rows = []
+    for action in actions:
+        keys = [
+            k.toString(QKeySequence.SequenceFormat.NativeText)
+            for k in action.shortcuts()
+            if not k.isEmpty()
+        ]
+        if keys:
+            rows.append((" / ".join(keys), action_name(action)))
+    return rows
+
+
+def shortcuts_html(widget: QWidget) -> str:
+    """The keyboard shortcuts of ``widget``'s actions, then the mouse, as tables."""
+
+    def table(rows: list[tuple[str, str]] | tuple[tuple[str, str], ...]) -> str:
+        return (
+            "<table>"
+            + "".join(
+                f"<tr><td><b>{html.escape(k)}</b>&nbsp;&nbsp;</td><td>{html.escape(v)}</td></tr>"
+                for k, v in rows
+            )
+            + "</table>"
+        )
+
+    return f"<h4>Keys</h4>{table(shortcut_rows(widget))}<h4>Mouse</h4>{table(MOUSE)}"
 
 
 def _action(
@@ -78,9 +119,11 @@ def build_actions(w: MainWindow) -> None:
     w.act_undo = w.session.stack.createUndoAction(w, "&Undo")
     w.act_undo.setShortcut(QKeySequence.StandardKey.Undo)
     w.act_undo.setIcon(icon("undo"))
+    w.act_undo.setProperty("help", "Undo")
     w.act_redo = w.session.stack.createRedoAction(w, "&Redo")
     w.act_redo.setShortcuts([QKeySequence("Ctrl+Shift+Z"), QKeySequence("Ctrl+Y")])
     w.act_redo.setIcon(icon("redo"))
+    w.act_redo.setProperty("help", "Redo")
     for action in (w.act_undo, w.act_redo):
         w.addAction(action)
     w.act_delete = a(
@@ -102,6 +145,16 @@ def build_actions(w: MainWindow) -> None:
     )
     for action in (w.act_move_selection, w.act_rotate_selection):
         action.setEnabled(False)  # until something is selected
+    w.act_snap = a(
+        "S&nap while dragging",
+        lambda: None,  # the check state turns snapping on and off (below)
+        QKeySequence("S"),
+        tip="Snap dragged rooms, corners and wall ends to vertices, walls, edges, right "
+        "angles and the grid; hold Ctrl or Alt while dragging to drag freely",
+    )
+    w.act_snap.setCheckable(True)
+    w.act_snap.setChecked(w.snapping.enabled)
+    w.act_snap.toggled.connect(w.set_snapping)
     w.act_measure = a(
         "&Measure",
         w.canvas.setFocus,  # the check state turns the tool on and off (below)
@@ -188,6 +241,27 @@ def build_actions(w: MainWindow) -> None:
     w.act_validator.setCheckable(True)
     w.act_validator.setChecked(not w.docks["validator"].isHidden())
     w.docks["validator"].toggleViewAction().toggled.connect(w.act_validator.setChecked)
+    w.act_georef = a(
+        "&Georeference…",
+        w.edit_georef,
+        tip="Say where the plan is on Earth: an origin and a bearing, or two control points",
+    )
+    w.proposal_display_actions = {}
+    display_group = QActionGroup(w)
+    for key, text in (
+        ("faint", "&Faintly"),
+        ("hidden", "&Hidden"),
+        ("all", "In f&ull"),
+    ):
+        action = QAction(text, w)
+        action.setCheckable(True)
+        action.setChecked(key == w.scene.proposal_display)
+        action.setToolTip(
+            f"While a proposal is selected, draw the other proposals {text.replace('&', '').lower()}"
+        )
+        action.triggered.connect(lambda _=False, k=key: w.set_proposal_display(k))
+        display_group.addAction(action)
+        w.proposal_display_actions[key] = action
     w.act_plugins = a("&Plugins…", w.show_plugins)
     w.act_shortcuts = a("&Keyboard shortcuts", w.show_shortcuts)
     w.act_about = a("&About floored", w.show_about)
@@ -212,12 +286,19 @@ def build_menus(w: MainWindow) -> None:
     m.addActions([w.act_delete, w.act_deselect])
     m.addSeparator()
     m.addActions([w.act_move_selection, w.act_rotate_selection])
+    m.addSeparator()
+    m.addAction(w.act_snap)
+    m.addSeparator()
+    m.addAction(w.act_georef)
     m = bar.addMenu("&View")
     m.addActions([w.act_fit, w.act_zoom_in, w.act_zoom_out])
     m.addSeparator()
     m.addActions([w.act_before, w.act_after, w.act_toggle_before])
     m.addSeparator()
     m.addAction(w.act_validator)
+    others = m.addMenu("&Other proposals")
+    others.setToolTipsVisible(True)
+    others.addActions(list(w.proposal_display_actions.values()))
     panels = m.addMenu("&Panels")
     for dock in w.docks.values():
         panels.addAction(dock.toggleViewAction())

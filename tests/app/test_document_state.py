@@ -90,7 +90,7 @@ def test_moving_an_object_makes_its_proposals_stale_until_the_cue_runs_again(qtb
     assert panel.state(proposal_on(window, "R5")) == "pending"
     moved = proposal_on(window, "R4")
     leaf = next(leaf for leaf in panel._leaves if leaf.data(0, ROLE) is moved)
-    assert "stale" in leaf.text(2)
+    assert leaf.text(2) == "⚠" and "stale ·" in leaf.toolTip(0)
     run_all(qtbot, window)  # proposed again on the moved room: pending
     assert panel.state(proposal_on(window, "R4")) == "pending"
     assert window.accept([proposal_on(window, "R4")]) == 1

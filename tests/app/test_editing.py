@@ -46,6 +46,12 @@ def drag(viewport, start: QPoint, end: QPoint, steps: int = 6) -> None:
     QTest.mouseRelease(viewport, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier, end)
 
 
+@pytest.fixture(autouse=True)
+def exact_drags(window):
+    """These tests check the raw mouse path: no snapping (test_snapping.py has it)."""
+    window.set_snapping(False)
+
+
 @pytest.fixture
 def zoomed(window):
     """The window zoomed so that rooms are large on screen."""

@@ -141,7 +141,9 @@ def test_the_default_layout_twice_is_the_layout_once(qtbot, qapp, make_window):
         and b.count()
         and isinstance(window.childAt(b.geometry().center()), QTabBar)
     ]
-    assert [[b.tabText(i) for i in range(b.count())] for b in bars] == [["Metrics", "History"]]
+    assert [[b.tabText(i) for i in range(b.count())] for b in bars] == [
+        ["Metrics", "Attributes", "History"]
+    ]
     assert window.canvas.width() >= 0.58 * window.width()
 
 

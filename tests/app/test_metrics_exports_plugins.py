@@ -102,7 +102,7 @@ def test_window_layout_is_kept(qtbot, make_window, raw_doc):
 
 def test_shortcut_help(window, dialog):
     window.act_shortcuts.trigger()
-    assert "accept the selected proposal" in dialog.infos[-1]
+    assert "<b>A</b>&nbsp;&nbsp;</td><td>Accept</td>" in dialog.infos[-1]  # from the action
     assert window.act_accept.shortcut().toString() == "A"
     assert window.act_redo.shortcut().toString() == "Ctrl+Shift+Z"
     assert window.act_undo.shortcut().toString() == "Ctrl+Z"

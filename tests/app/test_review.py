@@ -45,7 +45,8 @@ def test_keyboard_and_buttons_then_undo_redo_is_byte_identical(qtbot, window, tm
     assert session.stack.count() == 1
     first = leaves(window)[3].data(0, Qt.ItemDataRole.UserRole)
     assert panel.state(first) == "accepted"
-    assert leaves(window)[3].text(2) == "✓ accepted"
+    assert leaves(window)[3].text(2) == "✓"
+    assert "accepted ·" in leaves(window)[3].toolTip(0)
     assert panel.current() is leaves(window)[4].data(0, Qt.ItemDataRole.UserRole)
 
     QTest.keyClick(tree, Qt.Key.Key_R)  # reject by keyboard
