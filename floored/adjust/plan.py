@@ -57,6 +57,12 @@ on the roughest simulated floors (grid: up to 3.6 m)."""
 ENTRY_OVERLAP = 0.1
 """A room placed again to give it a way in may overlap the other rooms by this share of
 its area at most (the arrangement then cuts the overlap between them)."""
+UNHELD_WALL_M = 1.5
+"""A landmark that no solved wall holds (its wall proposal pending, rejected or never
+made) is drawn on a stub of its own wall, at most this long each side: its sampled wall
+lengths at its own orientation, 10 m and more, would cross the solved rooms and
+hallways as lines that read as mistakes (the input map, the Before view, keeps them
+whole)."""
 DOOR_MEET_M = 0.05
 """Where a room's outline comes this close to the hallway area, the two meet."""
 
@@ -565,10 +571,11 @@ def build_plan(
     walks = walk_shifts(doc, net, sol, warped)
     hallways, walls = _hallways(doc, net, sol, walks, warped)
     held = {lid for w in walls for lid in w.landmarks}
-    for e in landmarks:  # a landmark on no solved wall keeps a wall of its own
+    for e in landmarks:  # a landmark on no solved wall keeps a stub of its own wall
         if e.id in held:
             continue
         _, _, _, wl, wr = doc.landmark(e.id).samples.best()
+        wl, wr = min(wl, UNHELD_WALL_M), min(wr, UNHELD_WALL_M)
         u = np.array([np.cos(e.phi), np.sin(e.phi)])
         a, b = np.array([e.x, e.y]) - wl * u, np.array([e.x, e.y]) + wr * u
         walls.append(
