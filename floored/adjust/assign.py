@@ -16,6 +16,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+import shapely
+from shapely.geometry import LineString
 
 from floored.adjust.network import HallwayNetwork, Segment
 from floored.model import Document
@@ -57,25 +59,40 @@ class HallwayEvidence:
 
 
 def assign_landmarks(doc: Document, net: HallwayNetwork) -> dict[str, tuple[str, int]]:
-    """Landmark id -> (segment id, side) for the landmarks that a segment takes."""
+    """Landmark id -> (segment id, side) for the landmarks that a segment takes.
+
+    The segments that may take a landmark come from an STRtree of their reach (the
+    rectangle ``ASSIGN_OFFSET_M`` either side of the centreline, ``ALONG_SLACK_M`` past
+    its ends), so the cost grows with the landmarks and their nearby segments, not
+    with their product; of those, the nearest across wins, ties to the first segment."""
     out: dict[str, tuple[str, int]] = {}
-    for lm in doc.landmarks:
-        x, y, phi, _, _ = lm.samples.best()
-        p = np.array([[x, y]])
-        best = None
-        for s in net.segments:
-            if abs(float(angle_diff_pi(phi, s.phi))) > np.radians(ASSIGN_ANGLE_DEG):
-                continue
-            off = float(s.offset(p)[0])
-            st = float(s.station(p)[0])
-            if abs(off) > ASSIGN_OFFSET_M or not (
-                s.s0 - ALONG_SLACK_M <= st <= s.s1 + ALONG_SLACK_M
-            ):
-                continue
-            if best is None or abs(off) < best[0]:
-                best = (abs(off), s.id, 1 if off > 0 else -1)
-        if best is not None:
-            out[lm.id] = (best[1], best[2])
+    if not net.segments or not doc.landmarks:
+        return out
+    best = np.array([lm.samples.best()[:3] for lm in doc.landmarks])
+    reach = [
+        LineString([s.point(s.s0 - ALONG_SLACK_M), s.point(s.s1 + ALONG_SLACK_M)]).buffer(
+            ASSIGN_OFFSET_M + 1e-6, cap_style="flat"
+        )
+        for s in net.segments
+    ]
+    li, si = shapely.STRtree(reach).query(shapely.points(best[:, :2]), predicate="intersects")
+    chosen: dict[int, tuple[float, int, int]] = {}
+    for k in np.lexsort((si, li)):  # by landmark, then in the network's segment order
+        i, j = int(li[k]), int(si[k])
+        seg = net.segments[j]
+        if abs(float(angle_diff_pi(best[i, 2], seg.phi))) > np.radians(ASSIGN_ANGLE_DEG):
+            continue
+        p = best[i : i + 1, :2]
+        off = float(seg.offset(p)[0])
+        st = float(seg.station(p)[0])
+        if abs(off) > ASSIGN_OFFSET_M or not (
+            seg.s0 - ALONG_SLACK_M <= st <= seg.s1 + ALONG_SLACK_M
+        ):
+            continue
+        if i not in chosen or abs(off) < chosen[i][0]:
+            chosen[i] = (abs(off), j, 1 if off > 0 else -1)
+    for i, (_, j, side) in chosen.items():
+        out[doc.landmarks[i].id] = (net.segments[j].id, side)
     return out
 
 

@@ -88,9 +88,11 @@ def estimate_hallway_width(traces: list[Trace], estimates: list[LandmarkEstimate
     """
     if not traces or not estimates:
         return DEFAULT_HALLWAY_WIDTH
-    lines = shapely.union_all([LineString(t.points) for t in traces])
+    # Each landmark's nearest trace through an STRtree: the distance to the union of
+    # all traces cost n^2 on large floors (38 of 48 s of a 5,000-landmark export).
+    tree = shapely.STRtree([LineString(t.points) for t in traces])
     points = shapely.points([(e.x, e.y) for e in estimates])
-    d = shapely.distance(points, lines)
+    _, d = tree.query_nearest(points, max_distance=NEAR_TRACE, return_distance=True)
     d = d[d < NEAR_TRACE]
     if len(d) == 0:
         return DEFAULT_HALLWAY_WIDTH
