@@ -1,18 +1,23 @@
 """How floored's costs grow with the floor: the bundled lab tiled into larger floors.
 
-Run: ``python bench/scale.py [--tiles 1,4,16,64]``. Each floor is k copies of the
-simulated lab (24 landmarks x 500 samples, 26 walks with their rooms), side by side,
-with their truth, so that every stage has realistic work: hallways, walls, corners,
-rooms, traces. Each stage is one ``floored`` command in its own process (optimise,
-evaluate, and the DXF, GeoJSON and PNG exports), measured for wall time and peak
-resident memory (``wait4``'s ``ru_maxrss``). Prints a markdown table and, per stage,
-the log-log slope of time against the number of landmarks (1 is linear, 2 quadratic),
-over all sizes and over the last step alone.
+Run: ``python bench/scale.py [--tiles 1,4,16,64,209] [--grid 20000x100]``. Each floor
+is k copies of the simulated lab (24 landmarks x 500 samples, 26 walks with their
+rooms), side by side, with their truth, so that every stage has realistic work:
+hallways, walls, corners, rooms, traces; 209 tiles is the 5,016 x 500 floor of issue
+12. ``--grid N x S`` adds the many-landmarks document: ``bench/optimize_speed.py``'s
+grid of straight hallways with N landmarks of S samples each (no rooms, no truth, so
+no evaluate). Each stage is one process (loading the document, ``floored optimize``,
+``floored evaluate``, and the DXF, GeoJSON, PNG plan, PNG occupancy and SVG exports),
+measured for wall time and peak resident memory (``wait4``'s ``ru_maxrss``). Prints a
+markdown table (wall time, CPU time, peak memory) and, per stage, the log-log slope of
+CPU time against the number of landmarks (1 is linear, 2 quadratic), over all sizes and over the last step alone; a
+stage past ``--stage-timeout`` seconds, or failing, is shown as stopped.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import copy
 import json
 import os
@@ -75,60 +80,152 @@ def tiled(doc: dict, k: int) -> dict:
     return out
 
 
-def run(args: list[str]) -> tuple[float, float]:
-    """Seconds and peak memory (MB) of one floored command in its own process."""
+LOAD = "import sys; from floored.io.native import load_document; load_document(sys.argv[1])"
+"""The load stage: parse and validate the document, nothing else."""
+
+
+def run(args: list[str], timeout: float) -> tuple[float, float, float]:
+    """Wall seconds, peak memory (MB) and CPU seconds (user + system) of one floored
+    command in its own process (``args[0] == "-c"``: a Python snippet instead); NaN
+    seconds when it was stopped at ``timeout`` or failed."""
     start = time.perf_counter()
-    proc = subprocess.Popen([sys.executable, "-m", "floored", *args], stdout=subprocess.DEVNULL)
-    _, status, usage = os.wait4(proc.pid, 0)
+    command = (
+        [sys.executable, *args] if args[0] == "-c" else [sys.executable, "-m", "floored", *args]
+    )
+    proc = subprocess.Popen(command, stdout=subprocess.DEVNULL)
+    deadline = start + timeout
+    while True:
+        pid, status, usage = os.wait4(proc.pid, os.WNOHANG)
+        if pid:
+            break
+        if time.perf_counter() > deadline:
+            proc.kill()
+            _, status, usage = os.wait4(proc.pid, 0)
+            return float("nan"), usage.ru_maxrss / 1024.0, float("nan")
+        time.sleep(0.05)
     seconds = time.perf_counter() - start
     code = os.waitstatus_to_exitcode(status)
-    if code not in (0, 3):
-        raise SystemExit(f"floored {' '.join(args)} exited {code}")
-    return seconds, usage.ru_maxrss / 1024.0
+    if code not in (0, 3):  # shown as stopped; the other stages go on
+        print(f"floored {' '.join(args)} exited {code}", file=sys.stderr, flush=True)
+        return float("nan"), usage.ru_maxrss / 1024.0, float("nan")
+    return seconds, usage.ru_maxrss / 1024.0, usage.ru_utime + usage.ru_stime
+
+
+STAGES = (
+    "load",
+    "optimize",
+    "evaluate",
+    "export dxf",
+    "export geojson",
+    "export png plan",
+    "export png occupancy",
+    "export svg",
+)
+EXPORTS = {
+    "export dxf": ["--to", "dxf"],
+    "export geojson": ["--to", "geojson"],
+    # 0.2 m a pixel at every size: the 209-tile floor (1.5 x 1 km) at 0.05 m is past the
+    # raster limit (100 megapixels).
+    "export png plan": ["--to", "png", "--resolution", "0.2"],
+    "export png occupancy": ["--to", "png", "--style", "occupancy", "--resolution", "0.2"],
+    "export svg": ["--to", "svg", "--resolution", "0.2"],
+}
+SUFFIX = {"dxf": "dxf", "geojson": "geojson", "png": "png", "svg": "svg"}
+
+
+def measure(src: Path, tmp: str, tag: str, timeout: float, truth: bool) -> dict:
+    """Every stage on one document: {stage: (seconds, MB)}."""
+    limits = ["--max-extent", "100000"]
+    opt = Path(tmp, f"{tag}-opt.floored.json")
+    out: dict[str, tuple[float, float, float]] = {}
+    out["load"] = run(["-c", LOAD, str(src)], timeout)
+    print(f"  {tag}: load {out['load'][0]:.1f} s", file=sys.stderr, flush=True)
+    # A cue time limit far beyond the stage's: the default 120 s stops the walls cue of
+    # the 5,016-landmark floor on a loaded machine, and the plan is then left out.
+    cue_time = ["--cue-timeout", str(timeout)]
+    out["optimize"] = run(["optimize", str(src), "-o", str(opt), *limits, *cue_time], timeout)
+    print(f"  {tag}: optimize {out['optimize'][0]:.1f} s", file=sys.stderr, flush=True)
+    if not opt.exists():  # optimise stopped: export and evaluate the input instead
+        opt = src
+    if truth:
+        out["evaluate"] = run(["evaluate", str(opt), *limits], timeout)
+    for stage, extra in EXPORTS.items():
+        target = Path(tmp, f"{tag}-{stage.replace(' ', '-')}.{SUFFIX[extra[1]]}")
+        out[stage] = run(
+            ["export", str(opt), "-o", str(target), "--force", *limits, *extra], timeout
+        )
+    return out
+
+
+def _table(sizes: list[int], rows: dict[str, list[tuple[float, float, float]]], head: str) -> None:
+    print(f"| stage | {head} | slope | slope, last step |")
+    print("|---|" + "---|" * len(sizes) + "---|---|")
+    for s in STAGES:
+        if not rows.get(s):
+            continue
+        # The slopes are of CPU time: on a shared machine wall time also counts the others.
+        secs = np.array([c for _, _, c in rows[s]])
+        ok = np.isfinite(secs)
+        slope = last = float("nan")
+        if ok.sum() > 1:
+            slope = np.polyfit(np.log(np.array(sizes)[ok]), np.log(secs[ok]), 1)[0]
+        # The fit over all sizes is pulled down by each command's fixed start-up (about
+        # a second of imports); the last step shows the growth where the floor dominates.
+        if len(sizes) > 1 and ok[-1] and ok[-2]:
+            last = np.log(secs[-1] / secs[-2]) / np.log(sizes[-1] / sizes[-2])
+        cells = " | ".join(
+            (f"{t:.1f} s ({c:.1f} s CPU), {m:.0f} MB" if np.isfinite(t) else f"stopped, {m:.0f} MB")
+            for t, m, c in rows[s]
+        )
+        fmt = lambda v: f"{v:.2f}" if np.isfinite(v) else "-"  # noqa: E731
+        print(f"| {s} | {cells} | {fmt(slope)} | {fmt(last)} |", flush=True)
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--tiles", default="1,4,16,64")
+    parser.add_argument("--tiles", default="1,4,16,64,209")
+    parser.add_argument(
+        "--grid", default="20000x100", help="landmarks x samples of the grid ('' for none)"
+    )
+    parser.add_argument("--stage-timeout", type=float, default=1800.0, metavar="SECONDS")
+    parser.add_argument("--keep", metavar="DIR", help="write the documents here and keep them")
     args = parser.parse_args()
     tile = json.loads((ROOT / "resources" / "lab.floored.json").read_text())
-    counts = [int(t) for t in args.tiles.split(",")]
-    stages = ["optimize", "evaluate", "export dxf", "export geojson", "export png"]
-    table: dict[str, list[tuple[float, float]]] = {s: [] for s in stages}
+    counts = [int(t) for t in args.tiles.split(",") if t]
+    table: dict[str, list[tuple[float, float, float]]] = {s: [] for s in STAGES}
     sizes = []
-    with tempfile.TemporaryDirectory() as tmp:
+    keep = contextlib.nullcontext(args.keep) if args.keep else tempfile.TemporaryDirectory()
+    with keep as tmp:
+        Path(tmp).mkdir(parents=True, exist_ok=True)
         for k in counts:
             doc = tiled(tile, k)
             sizes.append(len(doc["landmarks"]))
-            src, opt = Path(tmp, f"t{k}.floored.json"), Path(tmp, f"t{k}-opt.floored.json")
+            src = Path(tmp, f"t{k}.floored.json")
             src.write_text(json.dumps(doc))
-            limits = ["--max-extent", "100000"]
-            table["optimize"].append(run(["optimize", str(src), "-o", str(opt), *limits]))
-            table["evaluate"].append(run(["evaluate", str(opt), *limits]))
-            # PNG at 0.1 m a pixel: a 64-tile floor at the default 0.05 m is past the
-            # raster limit (100 megapixels).
-            extra = {"dxf": [], "geojson": [], "png": ["--resolution", "0.1"]}
-            for fmt in ("dxf", "geojson", "png"):
-                out = Path(tmp, f"t{k}.{fmt}")
-                table[f"export {fmt}"].append(
-                    run(["export", str(opt), "--to", fmt, "-o", str(out), *limits, *extra[fmt]])
+            del doc
+            for stage, value in measure(src, tmp, f"t{k}", args.stage_timeout, True).items():
+                table[stage].append(value)
+                print(
+                    f"  {k} tiles: {stage} {value[0]:.1f} s ({value[2]:.1f} s CPU), "
+                    f"{value[1]:.0f} MB",
+                    file=sys.stderr,
                 )
             print(f"{k} tiles ({sizes[-1]} landmarks) done", file=sys.stderr, flush=True)
-    head = " | ".join(f"{n} landmarks" for n in sizes)
-    print(f"| stage | {head} | slope | slope, last step |")
-    print("|---|" + "---|" * len(sizes) + "---|---|")
-    for s in stages:
-        secs = np.array([t for t, _ in table[s]])
-        slope = np.polyfit(np.log(sizes), np.log(secs), 1)[0] if len(sizes) > 1 else float("nan")
-        # The fit over all sizes is pulled down by each command's fixed start-up (about
-        # a second of imports); the last step shows the growth where the floor dominates.
-        last = (
-            np.log(secs[-1] / secs[-2]) / np.log(sizes[-1] / sizes[-2])
-            if len(sizes) > 1
-            else float("nan")
-        )
-        cells = " | ".join(f"{t:.1f} s, {m:.0f} MB" for t, m in table[s])
-        print(f"| {s} | {cells} | {slope:.2f} | {last:.2f} |")
+        if counts:
+            _table(sizes, table, " | ".join(f"{n} landmarks" for n in sizes))
+        if args.grid:
+            sys.path.insert(0, str(ROOT / "bench"))
+            from optimize_speed import grid_floor
+
+            n, samples = (int(v) for v in args.grid.split("x"))
+            src = Path(tmp, "grid.floored.json")
+            doc = grid_floor(n, samples)
+            src.write_text(json.dumps(doc))
+            n_real = len(doc["landmarks"])
+            del doc
+            grid = measure(src, tmp, "grid", args.stage_timeout, False)
+            print()
+            _table([n_real], {k: [v] for k, v in grid.items()}, f"grid {n_real} x {samples}")
 
 
 if __name__ == "__main__":

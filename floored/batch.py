@@ -6,7 +6,9 @@ Each floor is one task, :func:`process_floor`: a top-level function of a path an
 :class:`BatchOptions`, returning a small dict (one row of the report), so it pickles to
 any Dask worker. A floor that fails, fails alone: its one-line error (floored's own
 :class:`~floored.errors.InputError` or :class:`~floored.errors.OutputError` message) is
-its row's ``error``. A floor whose outputs are complete (every output file exists and
+its row's ``error``. A floor whose cue failed or was rolled back (``floored optimize``'s
+exit 3) is ``done-with-errors``: its outputs are written, its row says why, and it is
+done again by the next batch. A floor whose outputs are complete (every output file exists and
 the optimised document loads) is skipped unless ``force``, so a batch that was stopped
 resumes where it was.
 
@@ -35,13 +37,22 @@ if TYPE_CHECKING:
     from floored.model import Document
     from floored.registry import Registry
 
-EXPORT_FORMATS = ("geojson", "dxf", "png", "svg")
-"""What ``--to`` takes; the PNG is the presentation plan."""
+EXPORT_FORMATS = ("geojson", "dxf", "png", "svg", "imdf", "osm")
+"""What ``--to`` takes; the PNG is the presentation plan. imdf and osm need the floor's
+georef (a floor without one fails with that message)."""
+EXPORT_SUFFIXES = {"imdf": ".imdf.zip"}
+"""An output's suffix where it is not ``.FORMAT`` (an IMDF archive is a ZIP)."""
 
 REPORT_JSON = "batch-report.json"
 REPORT_CSV = "batch-report.csv"
 CSV_COLUMNS = ("input", "status", "seconds", "error", "landmark_p90_m", "hallway_f", "map_f")
 NATIVE_SUFFIX = ".floored.json"
+
+STATUSES = ("ok", "done-with-errors", "failed", "skipped")
+"""A row's ``status``: done; done with a cue's error, outputs written (``optimize``'s
+exit 3); failed, no outputs; skipped, the outputs of an earlier batch complete."""
+REDONE = ("failed", "done-with-errors")
+"""Statuses of the previous report whose floor the next batch does again."""
 
 
 @dataclass(frozen=True)
@@ -86,7 +97,9 @@ def output_paths(path: str | os.PathLike[str], options: BatchOptions) -> tuple[s
     """Every file the floor at ``path`` makes in ``options.outdir``, the document first."""
     stem = floor_stem(path)
     outdir = Path(options.outdir)
-    files = [outdir / f"{stem}{NATIVE_SUFFIX}"] + [outdir / f"{stem}.{fmt}" for fmt in options.to]
+    files = [outdir / f"{stem}{NATIVE_SUFFIX}"] + [
+        outdir / f"{stem}{EXPORT_SUFFIXES.get(fmt, '.' + fmt)}" for fmt in options.to
+    ]
     return tuple(str(p) for p in files)
 
 
@@ -199,8 +212,8 @@ def process_floor(path: str, options: BatchOptions, redo: bool = False) -> dict[
     """Optimise the floor at ``path``, export it and evaluate it when it has a truth.
 
     One Dask task. Complete outputs are kept (``skipped``) unless ``options.force`` or
-    ``redo`` (the floor failed in the batch before). Returns its report row: ``input``, ``status`` (``ok``, ``failed`` or
-    ``skipped``), ``seconds``, ``error`` (one line, empty when ok), ``outputs`` and the
+    ``redo`` (the floor failed, or was done with errors, in the batch before). Returns
+    its report row: ``input``, ``status`` (one of :data:`STATUSES`), ``seconds``, ``error`` (one line, empty when ok), ``outputs`` and the
     evaluation's key numbers (None without a truth). Never raises for a bad floor.
     """
     start = time.perf_counter()
@@ -271,7 +284,7 @@ def _optimize_floor(path: str, outputs: Sequence[str], options: BatchOptions) ->
             f"{r.cue_id}: {r.error or 'canceled'}" for r in report.runs if r.error or r.canceled
         ]
         problems += [f"not run: {why}" for why in report.not_run]
-        result["status"] = "failed"
+        result["status"] = "done-with-errors"
         result["error"] = _naming(
             path, "done with errors (outputs written): " + "; ".join(problems)
         )
@@ -326,8 +339,8 @@ class BatchResult:
 
     @property
     def ok(self) -> bool:
-        """Whether no floor failed."""
-        return self.count("failed") == 0
+        """Whether every floor is ok or skipped (none failed or done with errors)."""
+        return self.count("failed") == 0 and self.count("done-with-errors") == 0
 
     def to_dict(self) -> dict[str, Any]:
         """The JSON report."""
@@ -339,6 +352,7 @@ class BatchResult:
             "seconds": round(self.seconds, 3),
             "floors": len(self.rows),
             "ok": self.count("ok"),
+            "done_with_errors": self.count("done-with-errors"),
             "failed": self.count("failed"),
             "skipped": self.count("skipped"),
             "rows": self.rows,
@@ -388,24 +402,31 @@ def _resumed(row: dict[str, Any], before: dict[str, Any] | None) -> dict[str, An
 
 
 class Progress:
-    """A one-line progress bar on a terminal; silent when ``stream`` is not a TTY."""
+    """A one-line progress bar on a terminal; silent when ``stream`` is not a TTY or
+    ``quiet`` (``floored batch --quiet``)."""
 
-    def __init__(self, total: int, stream: TextIO | None = None, width: int = 30) -> None:
-        self.total, self.done, self.failed = total, 0, 0
+    def __init__(
+        self, total: int, stream: TextIO | None = None, width: int = 30, quiet: bool = False
+    ) -> None:
+        from floored.progress import is_terminal
+
+        self.total, self.done, self.failed, self.with_errors = total, 0, 0, 0
         self.stream = stream if stream is not None else sys.stderr
         self.width = width
-        self.active = bool(getattr(self.stream, "isatty", lambda: False)())
+        self.active = not quiet and is_terminal(self.stream)
         self.start = time.perf_counter()
 
     def update(self, row: dict[str, Any]) -> None:
         """Count one finished floor and redraw."""
         self.done += 1
         self.failed += row["status"] == "failed"
+        self.with_errors += row["status"] == "done-with-errors"
         if not self.active:
             return
         filled = self.width * self.done // max(self.total, 1)
         elapsed = time.perf_counter() - self.start
-        failed = f", {self.failed} failed" if self.failed else ""
+        failed = f", {self.with_errors} with errors" if self.with_errors else ""
+        failed += f", {self.failed} failed" if self.failed else ""
         self.stream.write(
             f"\r[{'#' * filled}{'.' * (self.width - filled)}] {self.done}/{self.total} floors"
             f"{failed}, {elapsed:.0f} s"
@@ -447,7 +468,7 @@ def run_batch(
         ) from None
     before = previous_rows(options.outdir)
     progress = progress or Progress(len(floors))
-    failed_before = {f.input for f in floors if before.get(f.input, {}).get("status") == "failed"}
+    failed_before = {f.input for f in floors if before.get(f.input, {}).get("status") in REDONE}
     with _Engine(workers, scheduler, processes) as (client, engine):
         rows = _gather(client, floors, options, failed_before, progress.update)
     progress.close()
@@ -555,8 +576,10 @@ def parse_formats(text: str | None) -> tuple[str, ...]:
 
 def summary(result: BatchResult, outdir: str | os.PathLike[str]) -> str:
     """The line printed at the end of a batch."""
+    errors = result.count("done-with-errors")
+    with_errors = f"{errors} done with errors, " if errors else ""
     return (
-        f"batch: {len(result.rows)} floors, {result.count('ok')} ok, "
+        f"batch: {len(result.rows)} floors, {result.count('ok')} ok, {with_errors}"
         f"{result.count('failed')} failed, {result.count('skipped')} skipped in "
         f"{result.seconds:.1f} s ({result.engine}); report {Path(outdir) / REPORT_JSON}"
     )
@@ -565,3 +588,22 @@ def summary(result: BatchResult, outdir: str | os.PathLike[str]) -> str:
 def failures(rows: Iterable[dict[str, Any]]) -> list[str]:
     """One line per failed floor."""
     return [r["error"] or f"{r['input']}: failed" for r in rows if r["status"] == "failed"]
+
+
+def problem_lines(result: BatchResult) -> list[str]:
+    """What ``floored batch`` prints on standard error when a floor failed or was done
+    with errors: one line per such floor, then the exit-status line."""
+    lines = [f"floored: failed: {line}" for line in failures(result.rows)]
+    lines += [
+        f"floored: {r['error'] or r['input'] + ': done with errors'}"
+        for r in result.rows
+        if r["status"] == "done-with-errors"
+    ]
+    failed, errors = result.count("failed"), result.count("done-with-errors")
+    parts = [f"{failed} failed"] if failed else []
+    parts += [f"{errors} done with errors (outputs written)"] if errors else []
+    lines.append(
+        f"floored: done with errors: {' and '.join(parts)} of {len(result.rows)} floors "
+        "(see the report); exit status 3"
+    )
+    return lines

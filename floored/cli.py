@@ -92,6 +92,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     before = None
     if floor_map.source != "uncorrected" and (args.plot or not args.json):
         before = evaluate_map(build_uncorrected_map(doc), truth)
+    _progress_done()
     if args.plot:
         from floored.plots import plot_error_cdfs
 
@@ -116,6 +117,11 @@ def cmd_export(args: argparse.Namespace) -> int:
 
     if args.resolution <= 0:
         raise InputError("--resolution must be > 0 (metres per pixel)")
+    from floored.export.sheet import parse_scale
+    from floored.export.walls import check_thickness
+
+    check_thickness(args.wall_thickness)  # bad DXF options fail before any reading
+    parse_scale(args.scale)
     georef = None
     if args.georef is not None:
         from floored.io.geojson import parse_georef
@@ -141,7 +147,10 @@ def cmd_export(args: argparse.Namespace) -> int:
             resolution=args.resolution,
             margin=args.margin,
             robot_radius=args.robot_radius,
+            wall_thickness=args.wall_thickness,
+            scale=args.scale,
         )
+    _progress_done()
     print("wrote " + ", ".join(str(p) for p in written))
     return EXIT_OK
 
@@ -191,6 +200,8 @@ def cmd_optimize(args: argparse.Namespace) -> int:
     from floored.pipeline import optimize
 
     doc = load_document(args.doc)  # first: a bad or too large document fails at once
+    from floored.cues.options import check_values
+
     registry = _registry(args)
     loaded = {r.id: r for r in registry.loaded()}
     cue_ids = None
@@ -205,9 +216,18 @@ def cmd_optimize(args: argparse.Namespace) -> int:
     for cue_id, values in sets.items():
         if cue_id not in loaded:
             raise InputError(f"--set: unknown cue {cue_id!r} (loaded: {', '.join(loaded)})")
-        loaded[cue_id].cue_class.resolve_params(values)  # type: ignore[union-attr]
-    report = optimize(doc, registry, cue_ids=cue_ids, params=sets, timeout=_cue_timeout(args))
+        check_values(loaded[cue_id].options, values, cue_id)  # from the manifest: no import
+    report = optimize(
+        doc,
+        registry,
+        cue_ids=cue_ids,
+        params=sets,
+        timeout=_cue_timeout(args),
+        feedback=_progress_feedback(),
+        isolate=args.isolate,
+    )
     save_document(doc, args.output)
+    _progress_done()
     print(report.table())
     print(f"wrote {args.output}")
     if not report.ok:
@@ -221,22 +241,15 @@ def cmd_plugins(args: argparse.Namespace) -> int:
     registry = _registry(args)
     rows = [("id", "name", "version", "origin", "status", "error")]
     for r in sorted(registry.records, key=lambda r: (not r.loaded, r.id)):
-        rows.append((r.id, r.name, r.version, r.origin, r.status, r.error))
+        rows.append((r.id, r.name, r.version, r.origin, r.status, r.error or r.note))
     widths = [max(len(row[i]) for row in rows) for i in range(5)]
     for row in rows:
         print("  ".join(cell.ljust(widths[i]) for i, cell in enumerate(row[:5])) + "  " + row[5])
     if args.params:
-        for r in registry.loaded():
-            assert r.cue_class is not None
+        for r in registry.loaded():  # the options come from the manifests: no import
             print(f"\n{r.id}: {r.name}")
-            for p in r.cue_class.all_params():
-                rng = ""
-                if p.choices:
-                    rng = " (" + " | ".join(p.choices) + ")"
-                elif p.minimum is not None or p.maximum is not None:
-                    rng = f" ({p.minimum} .. {p.maximum})"
-                unit = f" {p.unit}" if p.unit else ""
-                print(f"  --set {r.id}.{p.name}={p.default}{unit}{rng}: {p.help}")
+            for spec in r.options:
+                print(f"  --set {r.id}.{spec.describe()}")
     return EXIT_OK
 
 
@@ -249,6 +262,8 @@ def cmd_batch(args: argparse.Namespace) -> int:
     outdir = Path(args.output)
     if outdir.exists() and not outdir.is_dir():
         raise InputError("-o must be a folder, and this is a file", file=str(outdir))
+    from floored.cues.options import check_values
+
     registry = _registry(args)
     loaded = {r.id: r for r in registry.loaded()}
     cue_ids = [c.strip() for c in args.cues.split(",") if c.strip()] if args.cues else None
@@ -259,7 +274,7 @@ def cmd_batch(args: argparse.Namespace) -> int:
     for cue_id, values in sets.items():
         if cue_id not in loaded:
             raise InputError(f"--set: unknown cue {cue_id!r} (loaded: {', '.join(loaded)})")
-        loaded[cue_id].cue_class.resolve_params(values)  # type: ignore[union-attr]
+        check_values(loaded[cue_id].options, values, cue_id)  # from the manifest: no import
     options = batch.BatchOptions(
         outdir=str(outdir.resolve()),
         to=batch.parse_formats(args.to),
@@ -272,16 +287,14 @@ def cmd_batch(args: argparse.Namespace) -> int:
         evaluate=not args.no_evaluate,
     )
     floors = batch.plan_floors(batch.read_sources(args.source), options)
-    result = batch.run_batch(floors, options, workers=args.workers, scheduler=args.scheduler)
+    _progress_done()  # the batch draws its own bar, per floor
+    progress = batch.Progress(len(floors), quiet=args.quiet)
+    result = batch.run_batch(
+        floors, options, workers=args.workers, scheduler=args.scheduler, progress=progress
+    )
     print(batch.summary(result, outdir))
-    if not result.ok:
-        for line in batch.failures(result.rows):
-            print(f"floored: failed: {line}", file=sys.stderr)
-        print(
-            f"floored: done with errors: {result.count('failed')} of {len(result.rows)} floors "
-            "failed (see the report); exit status 3",
-            file=sys.stderr,
-        )
+    if not result.ok:  # a floor failed, or was done with errors (its outputs written)
+        print("\n".join(batch.problem_lines(result)), file=sys.stderr)
         return EXIT_DONE_WITH_ERRORS
     return EXIT_OK
 
@@ -387,6 +400,14 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--plugins", action="append", metavar="DIR", help=plugin_help)
     p.add_argument("--cue-timeout", type=float, metavar="SECONDS", help=timeout_help)
+    p.add_argument(
+        "--isolate",
+        action=argparse.BooleanOptionalAction,
+        default=True,
+        help="run each cue in a child process of its own, so that os._exit, a crash or a "
+        "hang in a plugin ends only that cue (default: on where the system can fork; "
+        "about 0.1 s on the bundled lab)",
+    )
 
     p = sub.add_parser(
         "plugins",
@@ -412,7 +433,8 @@ def build_parser() -> argparse.ArgumentParser:
         "export",
         help="export the current map",
         description="Export the document's current map (for a raw input, its uncorrected "
-        "map) as GeoJSON, DXF, PNG or SVG.",
+        "map) as GeoJSON, a GeoPackage, DXF, PNG, SVG, an IMDF archive (.zip) or OSM indoor "
+        "XML (.osm).",
         formatter_class=argparse.RawDescriptionHelpFormatter,
         epilog=_examples(
             "floored export lab.floored.json --to geojson -o lab.geojson",
@@ -420,10 +442,16 @@ def build_parser() -> argparse.ArgumentParser:
             "-o lab-wgs84.geojson",
             "floored export lab.floored.json --to png --style occupancy "
             "--resolution 0.05 -o lab.png",
+            "floored export lab.floored.json --to imdf --georef 52.52,13.405,30 -o lab.zip",
+            "floored export lab.floored.json --to dxf --scale 1:200 --wall-thickness 0.2 "
+            "-o lab.dxf",
+            "floored export lab.floored.json --to gpkg -o lab.gpkg",
         ),
     )
     p.add_argument("doc", metavar="DOC")
-    p.add_argument("--to", required=True, choices=("dxf", "png", "geojson", "svg"))
+    p.add_argument(
+        "--to", required=True, choices=("dxf", "png", "geojson", "gpkg", "svg", "imdf", "osm")
+    )
     p.add_argument("-o", "--output", required=True, metavar="FILE")
     p.add_argument(
         "--style",
@@ -441,7 +469,23 @@ def build_parser() -> argparse.ArgumentParser:
         help="place the plan on Earth (overrides the document's georef): local (0,0) is at "
         "LAT,LON (WGS 84 degrees) and the plan's +y axis points BEARING degrees clockwise "
         "from north (90: +y is east). geojson: WGS 84 lon/lat instead of local metres; "
-        "png/svg: turns the north arrow. Write --georef=-33.86,151.21,0 when LAT is negative",
+        "png/svg: turns the north arrow; imdf/osm: required (or the document's georef). "
+        "Write --georef=-33.86,151.21,0 when LAT is negative",
+    )
+    p.add_argument(
+        "--wall-thickness",
+        type=float,
+        default=0.15,
+        metavar="M",
+        help="dxf: walls M metres thick, drawn as outlines with a solid fill and opened at "
+        "each door (default 0.15)",
+    )
+    p.add_argument(
+        "--scale",
+        metavar="1:N",
+        help="dxf: the plot scale, which sizes the sheet and the text (room tags 2.5 mm, "
+        "titles 3.5 mm on paper); default: the finest of 1:100, 1:200, 1:500, ... that "
+        "fits an A3 to A1 sheet",
     )
     p.add_argument(
         "--robot-radius",
@@ -487,7 +531,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--to",
         metavar="F,G",
-        help="also export each floor: geojson, dxf, png, svg (comma-separated)",
+        help="also export each floor: geojson, dxf, png, svg, imdf, osm (comma-separated; "
+        "imdf and osm need the floor's georef)",
     )
     engine = p.add_mutually_exclusive_group()
     engine.add_argument(
@@ -516,7 +561,33 @@ def build_parser() -> argparse.ArgumentParser:
 
     for name in ("simulate", "evaluate", "optimize", "export", "gui", "batch"):
         _add_limit_options(sub.choices[name])
+    for name in PROGRESS_COMMANDS:
+        sub.choices[name].add_argument(
+            "-q",
+            "--quiet",
+            action="store_true",
+            help="no progress bar (there is none anyway when standard error is not a terminal)",
+        )
     return parser
+
+
+PROGRESS_COMMANDS = ("optimize", "evaluate", "export", "batch")
+"""Commands that draw a progress bar on standard error when it is a terminal."""
+
+
+def _progress_feedback():  # noqa: ANN202 - imported lazily
+    """A pipeline Feedback that moves the command's progress bar."""
+    from floored import progress
+    from floored.cues.api import Feedback
+
+    return Feedback(on_progress=progress.feedback_progress)
+
+
+def _progress_done() -> None:
+    """Clear the command's progress bar before the command prints its results."""
+    from floored import progress
+
+    progress.finish()
 
 
 def _add_limit_options(p: argparse.ArgumentParser) -> None:
@@ -562,6 +633,22 @@ def _limits(args: argparse.Namespace):  # noqa: ANN202 - imported lazily
     return Limits(**{k: v for k, v in values.items() if v is not None})
 
 
+@contextlib.contextmanager
+def _command_progress(args: argparse.Namespace):  # noqa: ANN202 - a context manager
+    """The command's progress bar (floored/progress.py): on a terminal, for the long
+    commands, from the start (loading included) to :func:`_progress_done`."""
+    if args.command not in PROGRESS_COMMANDS:
+        yield
+        return
+    from floored import progress
+
+    progress.start(args.command, quiet=args.quiet)
+    try:
+        yield
+    finally:
+        progress.finish()
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run one command; returns the exit status."""
     parser = build_parser()
@@ -574,7 +661,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
         # A SIGTERM removes the temporary file being written (not in the editor: Qt).
         cleanup = sigterm_cleanup() if args.command != "gui" else contextlib.nullcontext()
-        with cleanup, using_limits(_limits(args)):
+        with cleanup, using_limits(_limits(args)), _command_progress(args):
             return COMMANDS[args.command](args)
     except _UsageError as exc:
         print(exc, file=sys.stderr)

@@ -19,6 +19,7 @@ cue.
 from __future__ import annotations
 
 import copy
+import dataclasses
 import json
 import math
 import time
@@ -30,7 +31,19 @@ from shapely.geometry.base import BaseGeometry
 
 from floored.commands import Command, History, MacroCommand, rejected_keys
 from floored.cues.api import Canceled, Cue, Feedback, Proposal
-from floored.cues.contain import carry_caches, contained, describe, differences, snapshot
+from floored.cues.contain import (
+    can_isolate,
+    carry_caches,
+    contained,
+    describe,
+    differences,
+    export_caches,
+    import_caches,
+    isolated,
+    snapshot,
+)
+from floored.cues.options import CueOptions
+from floored.cues.v1 import as_v2
 from floored.errors import InputError, one_line_error
 from floored.mapping import current_map
 from floored.model import Document, FloorMap
@@ -140,7 +153,7 @@ def _output_lines(run: CueRun) -> list[str]:
 def propose(
     doc: Document,
     cue_class: type[Cue],
-    params: dict[str, Any] | None = None,
+    params: CueOptions | dict[str, Any] | None = None,
     feedback: Feedback | None = None,
     timeout: float | None = None,
 ) -> CueRun:
@@ -158,12 +171,13 @@ def _propose(
     timeout: float | None,
 ) -> tuple[CueRun, Document]:
     """:func:`propose`, also returning the snapshot the cue ran on."""
+    cue_class = as_v2(cue_class)  # a version-1 cue runs through its adapter
     run = CueRun(cue_class.id, cue_class.name)
     snap = snapshot(doc)
 
     def call() -> Any:
-        resolved = cue_class.resolve_params(params)
-        return cue_class().run(snap, resolved, feedback)
+        options = cue_class.options(params)
+        return cue_class().run(snap, options, feedback)
 
     start = time.perf_counter()
     outcome = contained(call, timeout, f"cue {cue_class.id}", on_timeout=feedback.cancel)
@@ -225,8 +239,14 @@ def optimize(
     params: dict[str, dict[str, Any]] | None = None,
     feedback: Feedback | None = None,
     timeout: float | None = DEFAULT_CUE_TIMEOUT,
+    isolate: bool = False,
 ) -> Report:
     """Run the cues in order, each accepting what its default policy accepts.
+
+    ``isolate``: run each cue (its run and its accepting) in a child process of its
+    own (:func:`floored.cues.contain.isolated`, where the platform can fork), so that
+    ``os._exit``, a segfault or a hang past ``timeout`` ends only that cue; the new plan
+    and review record come back pickled. ``floored optimize`` isolates by default.
 
     A cue's accepted proposals become constraints of one global adjustment
     (:mod:`floored.adjust.engine`), solved once per cue. The default policy also
@@ -258,18 +278,89 @@ def optimize(
     ]
     report.checks_before = checks = check_plan(doc, current_map(doc))
     for i, record in enumerate(records):
-        assert record.cue_class is not None
-        cue_class = record.cue_class
+        cue_class = record.load()  # a cue's code is imported when it first runs
+        if cue_class is None:
+            report.runs.append(
+                CueRun(record.id, record.name, error=f"failed to load: {record.error}")
+            )
+            continue
         sub = Feedback(on_progress=lambda f, i=i: feedback.progress((i + f) / len(records)))
         if feedback.is_canceled:
             sub.cancel()
-        run, snap = _propose(doc, cue_class, params.get(record.id), sub, timeout)
-        if not run.error and not run.canceled:
-            checks = _accept(doc, snap, cue_class, params.get(record.id), run, checks, timeout)
+        if isolate and can_isolate():
+            run, checks = _isolated_step(
+                doc, cue_class, params.get(record.id), sub, timeout, checks
+            )
+        else:
+            run, snap = _propose(doc, cue_class, params.get(record.id), sub, timeout)
+            if not run.error and not run.canceled:
+                checks = _accept(doc, snap, cue_class, params.get(record.id), run, checks, timeout)
         report.runs.append(run)
     report.checks_after = checks
     feedback.progress(1.0)
     return report
+
+
+ISOLATION_SLACK_S = 60.0
+"""Seconds an isolated cue's process gets beyond its run's and its accepting's time
+limits (each contained inside it as without isolation) before it is killed."""
+
+
+def _isolated_step(
+    doc: Document,
+    cue_class: type[Cue],
+    values: Any,
+    feedback: Feedback,
+    timeout: float | None,
+    checks: Checks,
+) -> tuple[CueRun, Checks]:
+    """One cue's run and accepting in a child process; commit what it sends back (the
+    plan, the review record, the engine's caches) to ``doc``. Returns the cue's report
+    (its proposals without their fixes, which stay in the child) and the checks."""
+
+    def step() -> tuple[CueRun, tuple[Any, Any, Any] | None, Checks]:
+        run, snap = _propose(doc, cue_class, values, feedback, timeout)
+        after = checks
+        if not run.error and not run.canceled:
+            after = _accept(doc, snap, cue_class, values, run, checks, timeout)
+        commit = None
+        if after is not checks:  # committed to the child's doc
+            commit = (doc.map, doc.extra, export_caches(doc))
+        run.proposals = [_portable(p) for p in run.proposals]
+        return run, commit, after
+
+    limit = None if timeout is None else 2 * timeout + ISOLATION_SLACK_S
+    outcome = isolated(step, limit, f"cue {cue_class.id}")
+    if not outcome.ok:
+        run = CueRun(cue_class.id, cue_class.name, output=outcome.output)
+        run.error = f"{outcome.error}; the document is as before this cue"
+        run.timed_out = outcome.timed_out
+        return run, checks
+    run, commit, after = outcome.value  # type: ignore[misc]
+    run.output += outcome.output
+    if commit is not None:
+        doc.map, extra, caches = commit
+        doc.extra.clear()
+        doc.extra.update(extra)
+        import_caches(doc, caches)
+    return run, after
+
+
+def _fix_left_in_child() -> Command:
+    raise _Refused("the fix of an isolated cue stays in the cue's process")
+
+
+def _portable(p: Proposal) -> Proposal:
+    """``p`` without its fix (a closure, which does not pickle), for the report; its
+    evidence and geometry too when they do not pickle."""
+    import pickle
+
+    out = dataclasses.replace(p, fix=_fix_left_in_child)
+    try:
+        pickle.dumps(out)
+    except Exception:  # noqa: BLE001 - a plugin's evidence
+        out = dataclasses.replace(out, evidence={}, geometry=None)
+    return out
 
 
 class _Refused(Exception):
@@ -289,9 +380,10 @@ def _accept(
     still equal to ``doc``), and commit the plan and the review record to ``doc`` when
     that worked. Returns the checks of the plan ``doc`` is left with."""
     tally = CueRun(run.cue_id, run.name)  # the worker's, taken over only on success
+    cue_class = as_v2(cue_class)
 
     def call() -> Checks | None:
-        resolved = cue_class.resolve_params(values)
+        resolved = cue_class.options(values)
         judge = cue_class()
         chosen = []
         for proposal in run.proposals:

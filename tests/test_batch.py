@@ -141,7 +141,7 @@ def test_each_floor_is_a_task_a_bad_one_fails_alone_and_a_rerun_resumes(
     assert (out / "corridor-1.floored.json").stat().st_mtime_ns != written
 
 
-def test_a_floor_done_with_errors_fails_keeps_its_outputs_and_is_redone(
+def test_a_floor_done_with_errors_has_its_own_status_keeps_its_outputs_and_is_redone(
     floors, tmp_path, capsys, scheduler
 ):
     plugins = tmp_path / "plugins"
@@ -154,10 +154,17 @@ def test_a_floor_done_with_errors_fails_keeps_its_outputs_and_is_redone(
     args = ["batch", str(manifest), "-o", str(out), "--scheduler", scheduler, "--no-evaluate"]
     assert main([*args, "--plugins", str(plugins)]) == 3
     row = _report(out)["corridor-1.floored.json"]
-    assert row["status"] == "failed"
+    assert row["status"] == "done-with-errors"
     assert "done with errors (outputs written): raises: run raised ValueError" in row["error"]
+    report = json.loads((out / REPORT_JSON).read_text())
+    assert (report["ok"], report["done_with_errors"], report["failed"]) == (0, 1, 0)
+    assert _csv(out)[0]["status"] == "done-with-errors"
     load_document(out / "corridor-1.floored.json")
-    capsys.readouterr()
+    captured = capsys.readouterr()
+    assert "1 floors, 0 ok, 1 done with errors, 0 failed" in captured.out
+    assert "floored: failed:" not in captured.err
+    assert "1 done with errors (outputs written) of 1 floors" in captured.err
+    assert "exit status 3" in captured.err
     # Its outputs are complete, but it failed last time: done again, not skipped.
     assert main(args) == 0
     assert _report(out)["corridor-1.floored.json"]["status"] == "ok"
@@ -273,6 +280,10 @@ def test_progress_shows_on_a_terminal_only():
     assert quiet.getvalue() == ""
     assert "[#####.....] 1/2 floors" in shown.getvalue()
     assert "[##########] 2/2 floors, 1 failed" in shown.getvalue()
+    with_errors = _Terminal()
+    bar = Progress(1, stream=with_errors, width=10)
+    bar.update({"status": "done-with-errors"})
+    assert "1/1 floors, 1 with errors" in with_errors.getvalue()
 
 
 def test_the_rest_of_floored_never_imports_dask():

@@ -5,11 +5,20 @@ it was. While there are unsaved changes a recovery copy is written every minute 
 the GUI thread, from a snapshot) to the application data folder; it is removed on a
 clean save or close, and offered on the next start when the editor did not stop cleanly.
 A QLockFile per window tells a crashed window's copy from a running one's.
+
+A kill at any moment of an autosave leaves either nothing to offer or a complete copy:
+the small meta file (title, path) and then the document are each written atomically
+(the document read back before its rename), so a complete document has its meta file;
+one without (an older editor's order) is offered all the same, titled by its name. At the next start the
+leftovers of a dead window (its QLockFile is stale: QLockFile checks that the process
+that holds it is gone) are cleaned: its temporaries, a meta file without a document,
+and the lock itself.
 """
 
 from __future__ import annotations
 
 import json
+import re
 import threading
 import uuid
 from collections.abc import Callable
@@ -26,7 +35,7 @@ from floored.app.session import Session
 from floored.app.settings import Settings, data_dir
 from floored.app.workers import Pool, Task
 from floored.errors import InputError, one_line_error
-from floored.io.atomic import write_bytes_atomic
+from floored.io.atomic import remove_stale_temporaries, write_bytes_atomic
 from floored.io.native import load_document, save_document
 
 AUTOSAVE_MS = 60_000
@@ -211,9 +220,9 @@ class FileController(QObject):
         self._writing = writing
 
         def work() -> None:
-            try:
-                save_document(snapshot, document)
+            try:  # the meta file first: a complete document then always has one
                 write_bytes_atomic(meta, json.dumps(info).encode("utf-8"))
+                save_document(snapshot, document)
             finally:
                 writing.set()
 
@@ -250,24 +259,30 @@ class FileController(QObject):
         return found
 
     def _recoveries_in(self, folder: Path) -> list[Recovery]:
+        """The complete copies of dead windows in ``folder``, each with its lock held;
+        their leftovers (temporaries, a meta file without a document, a stale lock)
+        removed."""
         found = []
-        for meta in sorted(folder.glob("*.meta.json")):
-            ident = meta.name[: -len(".meta.json")]
+        for ident in sorted(self._idents_in(folder)):
             if ident == self.ident:
                 continue
-            document, _, lock_path = self._paths(ident, folder)
+            document, meta, lock_path = self._paths(ident, folder)
             lock = QLockFile(str(lock_path))
-            lock.setStaleLockTime(0)
+            lock.setStaleLockTime(0)  # stale only when its process is gone
             if not lock.tryLock(0):  # a running editor's copy
+                continue
+            for target in (document, meta):
+                remove_stale_temporaries(target)
+            if not document.is_file():
+                meta.unlink(missing_ok=True)
+                lock.unlock()  # removes the lock file
                 continue
             try:
                 info = json.loads(meta.read_text(encoding="utf-8"))
-            except (OSError, ValueError):
+                if not isinstance(info, dict):
+                    info = {}
+            except (OSError, ValueError):  # killed before its meta file was written
                 info = {}
-            if not document.is_file():
-                meta.unlink(missing_ok=True)
-                lock.unlock()
-                continue
             found.append(
                 Recovery(
                     ident,
@@ -275,11 +290,26 @@ class FileController(QObject):
                     meta,
                     lock,
                     info.get("path"),
-                    str(info.get("title") or document.name),
-                    str(info.get("saved_at") or "an earlier session"),
+                    str(info.get("title") or _title_of(document)),
+                    str(info.get("saved_at") or _saved_at(document)),
                 )
             )
         return found
+
+    @staticmethod
+    def _idents_in(folder: Path) -> set[str]:
+        """Every window id with a copy, a meta file, a lock or a temporary in ``folder``."""
+        idents = set()
+        for path in folder.iterdir():
+            name = path.name
+            if name.startswith(".") and name.endswith(".tmp"):
+                name = name[1:]  # .ID.floored.json.PID.XXXXXXXX.tmp
+            for suffix in (".floored.json", ".meta.json", ".lock"):
+                head, sep, _ = name.partition(suffix)
+                if sep and head and "." not in head:
+                    idents.add(head)
+                    break
+        return idents
 
     def offer_recovery(self) -> bool:
         """Offer each crashed window's changes; True when one was restored."""
@@ -307,3 +337,22 @@ class FileController(QObject):
         """The window closes cleanly: stop autosaving, drop the recovery copy."""
         self.timer.stop()
         self.discard_recovery()
+
+
+def _title_of(document: Path) -> str:
+    """A recovered document's title when its meta file is missing: its name inside."""
+    try:
+        with document.open("rb") as handle:
+            head = handle.read(4096).decode("utf-8", "ignore")
+        match = re.search(r'"name"\s*:\s*"([^"\\]{1,200})"', head)
+    except OSError:
+        match = None
+    return match.group(1) if match else "Untitled"
+
+
+def _saved_at(document: Path) -> str:
+    """When a recovered document was written, from its modification time."""
+    try:
+        return datetime.fromtimestamp(document.stat().st_mtime).isoformat(timespec="seconds")
+    except OSError:
+        return "an earlier session"

@@ -96,8 +96,35 @@ class CueJob:
     params: dict[str, Any]
 
 
+CANCEL_GRACE_S = 1.0
+"""Seconds a cue gets after Cancel to stop at its next feedback check before it is
+abandoned."""
+
+
+def _abandonable(
+    call: Callable[[], CueRun], cancel: threading.Event, grace: float
+) -> CueRun | None:
+    """``call()`` in a daemon thread; None when ``cancel`` is set and the call has not
+    returned ``grace`` seconds later. Python cannot kill a thread: an abandoned cue
+    runs (or sleeps) on in the background, holding only its snapshot, and never keeps
+    the pool, the window or the process from closing."""
+    box: list[CueRun] = []
+    worker = threading.Thread(target=lambda: box.append(call()), name="floored cue", daemon=True)
+    worker.start()
+    while worker.is_alive():
+        if cancel.wait(0.05):
+            worker.join(grace)
+            break
+    return box[0] if box else None
+
+
 class CueRunner(QObject):
-    """Runs cues one after another on a snapshot, off the GUI thread; cancellable."""
+    """Runs cues one after another on a snapshot, off the GUI thread; cancellable.
+
+    Cancel asks the running cue to stop (its feedback) and, should it not stop within
+    :data:`CANCEL_GRACE_S` (a cue that never checks its feedback, or hangs), abandons
+    it: the batch ends at once with that cue marked canceled, so Run all works again
+    and closing the window does not wait for it."""
 
     started = Signal(list)
     """The ids of the cues about to run."""
@@ -108,9 +135,10 @@ class CueRunner(QObject):
     finished = Signal(list)
     """Every CueRun of the batch."""
 
-    def __init__(self, pool: Pool, parent: QObject | None = None):
+    def __init__(self, pool: Pool, parent: QObject | None = None, grace: float = CANCEL_GRACE_S):
         super().__init__(parent)
         self._pool = pool
+        self._grace = grace
         self._cancel = threading.Event()
         self._current: Feedback | None = None
         self._task: Task | None = None
@@ -123,16 +151,30 @@ class CueRunner(QObject):
         """Start a batch; False when one is already running."""
         if self._task is not None or not jobs:
             return False
-        self._cancel.clear()
+        cancel = self._cancel = threading.Event()  # a batch of its own: one abandoned
+        # earlier never sees this one's cancel, nor this one the earlier's
 
         def work(task: Task) -> list[CueRun]:
             runs = []
             for i, job in enumerate(jobs):
                 sub = Feedback(on_progress=lambda f, i=i: task.progress((i + f) / len(jobs)))
                 self._current = sub
-                if self._cancel.is_set():
-                    sub.cancel()
-                run = propose(snapshot, job.cue_class, job.params, sub)
+                if cancel.is_set():  # canceled: the cues after it do not start
+                    run = CueRun(job.cue_class.id, job.cue_class.name, canceled=True)
+                    task.step(run)
+                    runs.append(run)
+                    continue
+                run = _abandonable(
+                    lambda job=job, sub=sub: propose(snapshot, job.cue_class, job.params, sub),
+                    cancel,
+                    self._grace,
+                )
+                if run is None:
+                    run = CueRun(job.cue_class.id, job.cue_class.name, canceled=True)
+                    run.error = (
+                        f"did not stop within {self._grace:g} s of Cancel; abandoned (it may "
+                        "still run in the background, on its own copy of the document)"
+                    )
                 task.step(run)
                 runs.append(run)
                 task.progress((i + 1) / len(jobs))

@@ -13,12 +13,21 @@ through :func:`contained`, which runs it in a daemon worker thread and waits at 
 - whatever the plugin writes to ``sys.stdout`` or ``sys.stderr`` goes into the call's
   own buffer (:attr:`Outcome.output`), not onto the terminal.
 
-Threads rather than processes: a cue's proposals carry fixes (closures), which cannot
-cross a process boundary, and forking per cue would cost more than the cheap cues take.
 What a thread cannot contain: ``os._exit``, a segfault in a C extension, or a cue that
 spins in pure Python holding the interpreter lock (it is abandoned but slows the rest
 of the run), nor output written to file descriptor 1 directly or from threads the
-plugin starts itself.
+plugin starts itself. For those there is :func:`isolated` below: ``floored optimize``
+runs each cue's whole step (its run, then accepting its proposals, each still contained
+by a thread with its time limit) in a forked child, about 0.03-0.08 s a cue. The editor
+keeps threads: its proposals' fixes are closures a person applies later, which cannot
+cross a process boundary; a hung cue there is abandoned on Cancel.
+
+:func:`isolated` contains what a thread cannot: it runs a call in a forked child
+process (POSIX), so that ``os._exit``, a segfault or a cue that spins holding the
+interpreter lock end or stop only the child. The call's result must be picklable (the
+pipeline sends back the cue's report, the new plan and the review record, never the
+fixes); its output is captured at the file descriptors, so even a C extension's or a
+plugin thread's writes are caught. A call past its time limit is killed, not abandoned.
 
 :func:`snapshot` makes the private copy of a document a cue runs on, and
 :func:`differences` says what a cue changed in it.
@@ -26,11 +35,18 @@ plugin starts itself.
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import dataclasses
 import math
+import os
+import pickle
+import select
+import signal
 import sys
+import tempfile
 import threading
+import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -209,6 +225,165 @@ def contained(
         )
     result.output = sink.text()
     return result
+
+
+# ------------------------------------------------------------------ process isolation
+
+
+def can_isolate() -> bool:
+    """Whether :func:`isolated` can fork here (POSIX, not macOS, where forking a process
+    that loaded system frameworks is unsafe)."""
+    return hasattr(os, "fork") and sys.platform.startswith(("linux", "freebsd", "openbsd"))
+
+
+def isolated(call: Callable[[], T], timeout: float | None, what: str = "plugin") -> Outcome[T]:
+    """Run ``call()`` in a forked child process and return what it returned (pickled
+    back through a pipe), waiting at most ``timeout`` seconds (None: no limit). Never
+    raises for what the call does: an exception, ``sys.exit``, ``os._exit``, a crash
+    (segfault, abort) or a call past its time (the child is killed) is the outcome's
+    error. The child shares nothing with the parent afterwards: changes it makes to
+    memory stay in it. Its standard output and error (the file descriptors, so C code
+    and threads included) are :attr:`Outcome.output`. Call it from one thread at a
+    time (forking copies only the calling thread)."""
+    for stream in (sys.stdout, sys.stderr):  # nothing buffered is written twice
+        with contextlib.suppress(Exception):
+            stream.flush()
+    read_fd, write_fd = os.pipe()
+    with tempfile.TemporaryFile() as output:
+        pid = os.fork()
+        if pid == 0:  # the child: never returns
+            os.close(read_fd)
+            _child(call, write_fd, output.fileno())
+        os.close(write_fd)
+        try:
+            data, status, timed_out = _collect(pid, read_fd, timeout)
+        except BaseException:  # Ctrl-C while waiting: the child goes too
+            _kill(pid)
+            raise
+        finally:
+            os.close(read_fd)
+        output.seek(0)
+        text = output.read(OUTPUT_KEPT * 4).decode("utf-8", "replace")[:OUTPUT_KEPT]
+    if timed_out:
+        return Outcome(
+            error=f"did not finish within {timeout:g} s (--cue-timeout); its process was killed",
+            timed_out=True,
+            output=text,
+        )
+    try:
+        kind, value, error = pickle.loads(data) if data else (None, None, "")
+    except Exception as exc:  # noqa: BLE001 - a child that died mid-write
+        kind, value, error = None, None, f"sent back a result that does not unpickle: {exc}"
+    if kind == "ok":
+        return Outcome(value=value, output=text)
+    if kind == "error":
+        return Outcome(error=error, output=text)
+    return Outcome(error=error or _death(status, what), output=text)
+
+
+def _child(call: Callable[[], Any], write_fd: int, output_fd: int) -> None:
+    """The forked child of :func:`isolated`: run ``call``, send the pickled result, and
+    end with ``os._exit`` (no atexit handlers, nothing of the parent's flushed)."""
+    try:
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)  # not the parent's clean-up
+        os.dup2(output_fd, 1)
+        os.dup2(output_fd, 2)
+        sys.stdout = open(1, "w", closefd=False, buffering=1, errors="replace")  # noqa: SIM115
+        sys.stderr = open(2, "w", closefd=False, buffering=1, errors="replace")  # noqa: SIM115
+        import faulthandler
+
+        from floored import progress
+
+        progress.detach()  # the parent's terminal bar is the parent's
+        # A crash's Python traceback goes into the captured output (the report shows
+        # where the cue crashed), not to a descriptor the parent's faulthandler kept.
+        faulthandler.enable(file=sys.stderr, all_threads=False)
+        try:
+            payload: tuple[str, Any, str] = ("ok", call(), "")
+        except BaseException as exc:  # noqa: BLE001 - sys.exit and all: plugin code
+            payload = ("error", None, describe(exc))
+        try:
+            blob = pickle.dumps(payload, protocol=pickle.HIGHEST_PROTOCOL)
+        except Exception as exc:  # noqa: BLE001 - an unpicklable result
+            blob = pickle.dumps(("error", None, f"returned what cannot be sent back: {exc}"))
+        view = memoryview(blob)
+        while view:
+            view = view[os.write(write_fd, view) :]
+        for stream in (sys.stdout, sys.stderr):
+            with contextlib.suppress(Exception):
+                stream.flush()
+    finally:
+        os._exit(0)
+
+
+def _collect(pid: int, fd: int, timeout: float | None) -> tuple[bytes, int, bool]:
+    """Read the child's result until it closes the pipe, then reap it: (bytes, wait
+    status, timed out). Past ``timeout`` the child is killed."""
+    deadline = None if timeout is None else time.monotonic() + timeout
+    chunks: list[bytes] = []
+    while True:
+        left = None if deadline is None else deadline - time.monotonic()
+        if left is not None and left <= 0:
+            _kill(pid)
+            return b"", 0, True
+        ready, _, _ = select.select([fd], [], [], left)
+        if ready:
+            chunk = os.read(fd, 1 << 20)
+            if not chunk:
+                break
+            chunks.append(chunk)
+    _, status = os.waitpid(pid, 0)
+    return b"".join(chunks), status, False
+
+
+def _kill(pid: int) -> None:
+    with contextlib.suppress(OSError):
+        os.kill(pid, signal.SIGKILL)
+    with contextlib.suppress(OSError):
+        os.waitpid(pid, 0)
+
+
+def _death(status: int, what: str) -> str:
+    """Why the child of ``what`` ended without a result, in one line."""
+    if os.WIFSIGNALED(status):
+        sig = os.WTERMSIG(status)
+        name = signal.Signals(sig).name if sig in signal.Signals._value2member_map_ else str(sig)
+        extra = {"SIGSEGV": " (segmentation fault)", "SIGABRT": " (abort)"}.get(name, "")
+        return f"crashed: its process was killed by {name}{extra}"
+    code = os.WEXITSTATUS(status) if os.WIFEXITED(status) else status
+    return f"ended its process (exit status {code}, as os._exit does) without returning"
+
+
+# ------------------------------------------------------------------ the document
+
+
+def export_caches(doc: Document) -> tuple[Any, list[tuple[tuple, Any]]] | None:
+    """The review engine's caches of ``doc`` (its hallway network and the solves
+    remembered for it) in a form that pickles, for :func:`import_caches` in another
+    process; None when there are none."""
+    cached = doc.__dict__.get("_network")
+    if not (isinstance(cached, tuple) and len(cached) == 2 and cached[0] == _network_key(doc)):
+        return None
+    net = cached[1]
+    solutions = doc.__dict__.get("_solutions")
+    kept = []
+    if isinstance(solutions, dict):
+        kept = [
+            (key[1:], sol)
+            for key, sol in solutions.items()
+            if isinstance(key, tuple) and len(key) == 2 and key[0] == id(net)
+        ]
+    return net, kept
+
+
+def import_caches(doc: Document, caches: tuple[Any, list[tuple[tuple, Any]]] | None) -> None:
+    """Give ``doc`` the caches :func:`export_caches` took from a document with the same
+    traces (in another process), keyed for ``doc``."""
+    if caches is None:
+        return
+    net, solutions = caches
+    doc.__dict__["_network"] = (_network_key(doc), net)
+    doc.__dict__["_solutions"] = {(id(net), *rest): sol for rest, sol in solutions}
 
 
 # ------------------------------------------------------------------ the document

@@ -4,7 +4,11 @@ One drawing walk (:mod:`floored.export.drawing`) feeds one backend per format
 (ARCHITECTURE.md point 7): :mod:`~floored.export.dxf_backend` (ezdxf),
 :mod:`~floored.export.qt_backend` (QPainter, for the PNG and SVG plan; the only module
 that imports Qt, and only when such a file is asked for) and
-:mod:`~floored.export.occupancy` (OpenCV). GeoJSON is :mod:`floored.io.geojson`'s.
+:mod:`~floored.export.occupancy` (OpenCV). GeoJSON is :mod:`floored.io.geojson`'s, and
+the GeoPackage (:mod:`~floored.export.gpkg`, GDAL through pyogrio) carries its layers.
+The indoor maps, IMDF (:mod:`~floored.export.imdf`) and OSM Simple Indoor Tagging
+(:mod:`~floored.export.osm`), are written from the plan's rooms, hallways and doors
+(:mod:`~floored.export.indoor`), not drawn.
 """
 
 from __future__ import annotations
@@ -16,12 +20,21 @@ from pathlib import Path
 
 from floored.errors import InputError, OutputError
 from floored.export import verify
-from floored.export.drawing import Scene, build_scene, render
+from floored.export.drawing import CadOptions, Scene, build_scene, render
 from floored.export.files import write_all
+from floored.export.sheet import parse_scale
+from floored.export.walls import check_thickness
 from floored.model import Document
 
-FORMATS = ("dxf", "png", "svg")
-STYLES = {"dxf": ("plan",), "png": ("plan", "occupancy"), "svg": ("plan",)}
+FORMATS = ("dxf", "png", "svg", "gpkg", "imdf", "osm")
+STYLES = {
+    "dxf": ("plan",),
+    "png": ("plan", "occupancy"),
+    "svg": ("plan",),
+    "gpkg": ("plan",),
+    "imdf": ("plan",),
+    "osm": ("plan",),
+}
 """The styles each format can be drawn in."""
 
 __all__ = ["FORMATS", "STYLES", "export_document"]
@@ -36,15 +49,19 @@ def export_document(
     resolution: float = 0.05,
     margin: float = 2.0,
     robot_radius: float = 0.0,
+    wall_thickness: float = 0.15,
+    scale: str | int | None = None,
 ) -> list[Path]:
-    """Export ``doc``'s current map to ``path`` as ``to`` (dxf, png or svg); return the
-    files written.
+    """Export ``doc``'s current map to ``path`` as ``to`` (dxf, png, svg, or the indoor
+    maps imdf and osm, which need the document's georef); return the files written.
 
     ``style`` is ``"plan"`` (presentation plan) or, for png, ``"occupancy"``: a trinary
     occupancy map with a world file (``.pgw``) and a ROS map_server ``.yaml`` beside it,
     written all together or not at all. ``resolution`` is metres per pixel and
     ``margin`` metres around the map (rasters only); ``robot_radius`` (occupancy only)
-    inflates the occupied cells by that many metres. Raises InputError for an unknown
+    inflates the occupied cells by that many metres. ``wall_thickness`` (metres, dxf) and
+    ``scale`` (``"1:N"``, dxf; None: the finest standard scale that fits) shape the CAD
+    drawing; ``gpkg`` writes a GeoPackage (:mod:`floored.export.gpkg`). Raises InputError for an unknown
     format or style, a bad resolution, margin or robot radius, a raster too large, or an
     unwritable path; a failed export leaves no file behind.
     """
@@ -58,10 +75,23 @@ def export_document(
     _check_number("robot_radius", robot_radius, positive=False)
     if robot_radius and style != "occupancy":
         raise InputError("robot_radius is for the occupancy map only (style occupancy)")
+    # dxf: walls ``wall_thickness`` metres thick, plotted at ``scale`` ("1:N"; None: the
+    # finest standard scale that fits); checked for every format, so a typo never passes.
+    cad = CadOptions(check_thickness(wall_thickness), parse_scale(scale))
     target = Path(path)
-    scene = build_scene(doc)
+    if fmt == "gpkg":  # GIS layers, not drawn (floored.export.gpkg)
+        from floored.export.gpkg import export_gpkg
+
+        return export_gpkg(doc, target)
+    if fmt in ("imdf", "osm"):  # indoor maps, georeferenced; no drawing walk
+        from floored.export.imdf import export_imdf
+        from floored.export.osm import export_osm
+
+        return (export_imdf if fmt == "imdf" else export_osm)(doc, target)
     if fmt == "dxf":
+        scene = build_scene(doc, cad=cad)
         return _write_checked({target: _dxf_bytes(scene)}, {target: verify.check_dxf})
+    scene = build_scene(doc)
     if fmt == "png" and style == "occupancy":
         return _write_occupancy(doc, scene, target, resolution, margin, robot_radius)
     from floored.export import qt_backend  # Qt only now, when a plan is drawn

@@ -7,7 +7,13 @@ import os
 from pathlib import Path
 
 from floored.errors import InputError
-from floored.io.atomic import atomic_output, discard_temporary, fsync_folder, stage_file
+from floored.io.atomic import (
+    atomic_output,
+    discard_temporary,
+    fsync_folder,
+    sigterm_held,
+    stage_file,
+)
 
 
 def write_all(files: dict[Path, bytes]) -> list[Path]:
@@ -20,6 +26,12 @@ def write_all(files: dict[Path, bytes]) -> list[Path]:
     renames each old target is kept aside as a hard link; should a rename fail, the
     targets already replaced get their old content back, or are removed when they are
     new. Raises InputError naming the file that failed.
+
+    Under kill -9 the files are each whole (old or new), and all old until the first
+    rename; a kill in the microseconds between the renames can leave some new and some
+    old, which the next export of the same target replaces (the links kept aside are
+    then removed as stale temporaries). Under SIGTERM the renames already done are
+    rolled back, as on any error.
     """
     if len(files) == 1:
         path, data = next(iter(files.items()))
@@ -39,9 +51,10 @@ def write_all(files: dict[Path, bytes]) -> list[Path]:
             staged[path] = stage_file(path, data)
         for path in files:
             current = path
-            link = _link_aside(path) if path.exists() else None
-            if link is not None:
-                kept[path] = link
+            with sigterm_held():  # a SIGTERM here must not lose track of the link
+                link = _link_aside(path) if path.exists() else None
+                if link is not None:
+                    kept[path] = link
         for path in files:
             current = path
             os.replace(staged[path], path)

@@ -9,6 +9,7 @@ import os
 import re
 import signal
 import tempfile
+import time
 from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import BinaryIO
@@ -17,6 +18,10 @@ from floored.errors import InputError
 
 _LIVE: set[str] = set()
 """Temporary files being written now, removed by the SIGTERM handler."""
+
+_STARTED = time.time()
+"""When this process began writing files (this module's import): a stale temporary is
+older (see :func:`remove_stale_temporaries`)."""
 
 
 @contextlib.contextmanager
@@ -53,11 +58,16 @@ def new_temporary(target: Path) -> tuple[int, str]:
     if target.is_dir():
         raise IsADirectoryError(errno.EISDIR, "is a folder", str(target))
     remove_stale_temporaries(target)
-    try:
-        fd, tmp_name = tempfile.mkstemp(prefix=_prefix(target), suffix=".tmp", dir=_folder(target))
-    except OSError as exc:
-        raise InputError(f"cannot write: {exc.strerror or exc}", file=str(target)) from None
-    _LIVE.add(tmp_name)
+    # SIGTERM is held back between creating the file and recording it in _LIVE, so that
+    # the handler of sigterm_cleanup always knows every temporary there is.
+    with sigterm_held():
+        try:
+            fd, tmp_name = tempfile.mkstemp(
+                prefix=_prefix(target), suffix=".tmp", dir=_folder(target)
+            )
+        except OSError as exc:
+            raise InputError(f"cannot write: {exc.strerror or exc}", file=str(target)) from None
+        _LIVE.add(tmp_name)
     try:
         os.chmod(tmp_name, _mode_for(target))
     except BaseException:
@@ -65,6 +75,21 @@ def new_temporary(target: Path) -> tuple[int, str]:
         discard_temporary(tmp_name)
         raise
     return fd, tmp_name
+
+
+@contextlib.contextmanager
+def sigterm_held() -> Iterator[None]:
+    """Block SIGTERM for this thread inside the block; a SIGTERM sent meanwhile is
+    delivered (and handled) when it ends."""
+    try:
+        previous = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGTERM})
+    except (AttributeError, OSError, ValueError):  # no pthread_sigmask here
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
 
 
 def stage_file(target: Path, data: bytes) -> str:
@@ -112,7 +137,19 @@ _TEMP_RE = re.compile(r"\.(?P<name>.+)\.(?P<pid>\d+)\.[A-Za-z0-9_]+\.tmp\Z")
 
 def remove_stale_temporaries(target: Path) -> list[Path]:
     """Remove the temporaries of ``target`` left by a process that no longer runs (one
-    killed with kill -9 mid-write); return them. A live writer's are never touched."""
+    killed with kill -9 mid-write); return them. A live writer's are never touched.
+
+    A temporary is stale when all of these hold, so that a concurrent writer is never
+    broken: its name is floored's own pattern for this very target
+    (``.NAME.PID.XXXXXXXX.tmp``, nothing else in the folder is looked at); its PID is
+    not a running process (nor this one); and it was last modified before this process
+    started writing (:data:`_STARTED`). The last guards a live writer whose PID this
+    machine cannot see (a folder shared over the network with another host, a PID
+    namespace): its temporary is fresh while it writes. A killed writer's temporary is
+    older than any process started after the kill, so "the next start" cleans it: the
+    next floored command that writes the same target. A PID reused since the kill by
+    an unrelated process keeps the temporary until that process ends (safe, rare).
+    """
     folder = _folder(target)
     removed: list[Path] = []
     try:
@@ -127,6 +164,8 @@ def remove_stale_temporaries(target: Path) -> list[Path]:
         if pid == os.getpid() or _alive(pid):
             continue
         with contextlib.suppress(OSError):
+            if tmp.stat().st_mtime >= _STARTED:
+                continue
             tmp.unlink()
             removed.append(tmp)
     return removed

@@ -56,6 +56,8 @@ def test_import_failures_are_records_within_the_time_limit():
     assert recs["sleeps_at_import"].status == "failed"
     assert "import did not finish within 1 s" in recs["sleeps_at_import"].error
     assert {"raises", "hijack", "sleeper", "chatty", "half-fix"} <= {r.id for r in reg.loaded()}
+    assert recs["bad-option-type"].status == "failed"
+    assert "option ids: type 'list' is not one of float" in recs["bad-option-type"].error
 
 
 @pytest.mark.parametrize(

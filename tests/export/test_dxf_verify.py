@@ -58,7 +58,11 @@ BREAKS = [
     ("no EOF", lambda t: t.replace("  0\nEOF\n", ""), "EOF"),
     ("a bad number", lambda t: t.replace(" 10\n", " 10\nx", 1), "needs a number"),
     ("nan", lambda t: re.sub(r"\n 40\n[^\n]*\n", "\n 40\nnan\n", t, count=1), "number"),
-    ("int16 overflow", lambda t: re.sub(r"\n 70\n[^\n]*\n", "\n 70\n99999\n", t, count=1), "16-bit"),
+    (
+        "int16 overflow",
+        lambda t: re.sub(r"\n 70\n[^\n]*\n", "\n 70\n99999\n", t, count=1),
+        "16-bit",
+    ),
     ("a bad group code", lambda t: t.replace("100\nAcDbLine", "1x0\nAcDbLine", 1), "group code"),
     ("a handle twice", _swap_handle, "used twice"),
     ("a dangling owner", _dangling_owner, "not in the file"),
@@ -69,10 +73,16 @@ BREAKS = [
     ("a value too long", lambda t: t.replace("1000\nR1", "1000\n" + "x" * 3000, 1), "characters"),
     (
         "a section not closed",
-        lambda t: t.replace("  0\nENDSEC\n  0\nSECTION\n  2\nENTITIES", "  0\nSECTION\n  2\nENTITIES"),
+        lambda t: t.replace(
+            "  0\nENDSEC\n  0\nSECTION\n  2\nENTITIES", "  0\nSECTION\n  2\nENTITIES"
+        ),
         "SECTION inside",
     ),
-    ("$HANDSEED too low", lambda t: re.sub(r"\$HANDSEED\n  5\n[^\n]*\n", "$HANDSEED\n  5\n1\n", t), "HANDSEED"),
+    (
+        "$HANDSEED too low",
+        lambda t: re.sub(r"\$HANDSEED\n  5\n[^\n]*\n", "$HANDSEED\n  5\n1\n", t),
+        "HANDSEED",
+    ),
 ]
 
 

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import pytest
 
+import floored.io.atomic as atomic
 from floored.errors import InputError
 from floored.io.atomic import (
     atomic_output,
@@ -55,10 +56,21 @@ def test_temporaries_of_a_killed_writer_are_removed_at_the_next_write(tmp_path):
     other = tmp_path / f".other.geojson.{_dead_pid()}.abcd1234.tmp"
     for p in (dead, live, other):
         p.write_text("partial")
+        before = atomic._STARTED - 60  # left before this process began writing
+        os.utime(p, (before, before))
     write_bytes_atomic(target, b"new")
     assert target.read_bytes() == b"new"
     assert not dead.exists() and live.exists() and other.exists()
     assert remove_stale_temporaries(tmp_path / "other.geojson") == [other]
+
+
+def test_a_fresh_temporary_of_a_pid_not_seen_here_is_kept(tmp_path):
+    """A writer on another host (or in another PID namespace) is writing it now: its
+    temporary is newer than this process, so it is left alone."""
+    fresh = tmp_path / f".out.geojson.{_dead_pid()}.abcd1234.tmp"
+    fresh.write_text("being written elsewhere")
+    write_bytes_atomic(tmp_path / "out.geojson", b"new")
+    assert fresh.exists()
 
 
 def test_the_temporary_name_carries_the_writer_pid(tmp_path):
