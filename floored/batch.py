@@ -37,7 +37,7 @@ if TYPE_CHECKING:
     from floored.model import Document
     from floored.registry import Registry
 
-EXPORT_FORMATS = ("geojson", "dxf", "png", "svg", "imdf", "osm")
+EXPORT_FORMATS = ("geojson", "dxf", "png", "svg", "gpkg", "imdf", "osm")
 """What ``--to`` takes; the PNG is the presentation plan. imdf and osm need the floor's
 georef (a floor without one fails with that message)."""
 EXPORT_SUFFIXES = {"imdf": ".imdf.zip"}

@@ -293,3 +293,11 @@ def test_the_rest_of_floored_never_imports_dask():
         "assert not [m for m in sys.modules if m.split('.')[0] in ('dask', 'distributed')]"
     )
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_batch_takes_every_format_of_floored_export():
+    """The batch's --to is the export's --to (the editor's dialog has its own test)."""
+    from floored.batch import EXPORT_FORMATS, parse_formats
+
+    assert parse_formats("gpkg,dxf") == ("gpkg", "dxf")
+    assert {"geojson", "dxf", "png", "svg", "gpkg", "imdf", "osm"} <= set(EXPORT_FORMATS)
