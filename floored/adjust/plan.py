@@ -81,12 +81,16 @@ def warp_free_points(sol: Solution, net: HallwayNetwork, points: np.ndarray) -> 
 
 
 def warped_walks(doc: Document, net: HallwayNetwork, sol: Solution) -> dict[int, np.ndarray]:
-    """Every hallway walk (by its index in the document's traces) through the warp."""
-    return {
-        k: warp_free_points(sol, net, t.points)
-        for k, t in enumerate(doc.traces)
-        if t.kind == "hallway" and len(t.points) >= 2
-    }
+    """Every hallway walk (by its index in the document's traces) through the warp, all
+    in one binding (one k-d tree of the nodes, not one per walk: that was quadratic on
+    large floors)."""
+    keys = [k for k, t in enumerate(doc.traces) if t.kind == "hallway" and len(t.points) >= 2]
+    if not keys:
+        return {}
+    pts = [np.asarray(doc.traces[k].points, dtype=np.float64) for k in keys]
+    moved = warp_free_points(sol, net, np.vstack(pts))
+    cuts = np.cumsum([len(p) for p in pts])[:-1]
+    return dict(zip(keys, np.split(moved, cuts), strict=True))
 
 
 def walk_shifts(
