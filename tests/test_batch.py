@@ -298,6 +298,9 @@ def test_the_rest_of_floored_never_imports_dask():
 def test_batch_takes_every_format_of_floored_export():
     """The batch's --to is the export's --to (the editor's dialog has its own test)."""
     from floored.batch import EXPORT_FORMATS, parse_formats
+    from floored.cli import build_parser
 
+    sub = next(a for a in build_parser()._actions if a.dest == "command")
+    export_to = next(a for a in sub.choices["export"]._actions if a.dest == "to")
+    assert set(EXPORT_FORMATS) == set(export_to.choices)
     assert parse_formats("gpkg,dxf") == ("gpkg", "dxf")
-    assert {"geojson", "dxf", "png", "svg", "gpkg", "imdf", "osm"} <= set(EXPORT_FORMATS)
