@@ -73,14 +73,18 @@ def stack(bindings: list[Binding]) -> Binding:
     if not bindings:
         return Binding(np.zeros((0, 1), dtype=int), np.zeros((0, 1)))
     k = max(b.nodes.shape[1] for b in bindings)
-
-    def pad(a: np.ndarray, value: float) -> np.ndarray:
-        return np.pad(a, ((0, 0), (0, k - a.shape[1])), constant_values=value)
-
-    return Binding(
-        np.vstack([pad(b.nodes, 0) for b in bindings]).astype(int),
-        np.vstack([pad(b.weights, 0.0) for b in bindings]),
-    )
+    # Filled in place, not padded one binding at a time (np.pad per landmark cost
+    # seconds on a 5,000-landmark floor).
+    total = sum(len(b.nodes) for b in bindings)
+    nodes = np.zeros((total, k), dtype=int)
+    weights = np.zeros((total, k))
+    start = 0
+    for b in bindings:
+        end = start + len(b.nodes)
+        nodes[start:end, : b.nodes.shape[1]] = b.nodes
+        weights[start:end, : b.weights.shape[1]] = b.weights
+        start = end
+    return Binding(nodes, weights)
 
 
 def warp_points(

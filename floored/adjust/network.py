@@ -15,8 +15,9 @@ and landmarks are assigned to a segment and a side afterwards (:mod:`.assign`):
    drift keeps its bend in the input), and one shared node at each junction. Edges
    join consecutive nodes of a segment. These are the nodes of the deformation graph.
 
-Choices where the paper is silent are written beside the constants of
-:class:`NetworkParams`.
+Runs and segments are strips (:class:`~floored.structure.strip.Strip`: an axis, a point
+on it and an extent along it), as the walls are. Choices where the paper is silent are
+written beside the constants of :class:`NetworkParams` and :data:`NEAR_NODE`.
 """
 
 from __future__ import annotations
@@ -25,10 +26,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import shapely
-from shapely.geometry import LineString
 
 from floored.model import Document
 from floored.structure.lines import angle_diff_pi, direction, normal
+from floored.structure.strip import Strip
 
 
 @dataclass(frozen=True)
@@ -71,16 +72,19 @@ class NetworkParams:
     """... overlapping along at least this share of the shorter one's length."""
 
 
-@dataclass
-class Segment:
-    """A straight hallway run, in the input frame: centreline through ``centre`` at
-    direction ``phi`` (mod pi), extent [s0, s1] along it."""
+NEAR_NODE = 0.5
+"""Share of ``NetworkParams.node_spacing_m``: junctions closer than this share one node, a
+regular station this close to a junction's node gives way to it, and the trace points
+this close along to a station place its node across the hallway. Half a spacing, so each
+point and junction belongs to its nearest station."""
+
+
+@dataclass(kw_only=True)
+class Segment(Strip):
+    """A straight hallway run, in the input frame: the strip of its centreline (through
+    ``centre`` at direction ``phi``, mod pi, extent [s0, s1] along it)."""
 
     id: str
-    phi: float
-    centre: np.ndarray
-    s0: float
-    s1: float
     points: np.ndarray
     """The hallway trace points it explains, (n, 2)."""
     nodes: list[int] = field(default_factory=list)
@@ -94,22 +98,13 @@ class Segment:
     runs: list[tuple[int, int, int]] = field(default_factory=list)
     """The walk runs it is made of: (trace index, first point, last point)."""
 
-    @property
-    def length(self) -> float:
-        """Walked length along the centreline."""
-        return self.s1 - self.s0
-
-    def station(self, xy: np.ndarray) -> np.ndarray:
-        """Positions along the centreline of points (relative to ``centre``)."""
-        return (np.asarray(xy) - self.centre) @ direction(self.phi)
-
-    def offset(self, xy: np.ndarray) -> np.ndarray:
-        """Signed offsets of points from the centreline (positive to the left)."""
-        return (np.asarray(xy) - self.centre) @ normal(self.phi)
-
-    def point(self, s: float) -> np.ndarray:
-        """The centreline point at station ``s``."""
-        return self.centre + s * direction(self.phi)
+    @classmethod
+    def of(
+        cls, points: np.ndarray, runs: list[tuple[int, int, int]], segment_id: str = ""
+    ) -> Segment:
+        """The segment fitted to its trace points (:meth:`Strip.fit`)."""
+        fit = Strip.fit(points)
+        return cls(fit.phi, fit.centre, fit.s0, fit.s1, id=segment_id, points=points, runs=runs)
 
 
 @dataclass
@@ -201,22 +196,10 @@ def _smooth(points: np.ndarray, window: int) -> np.ndarray:
     return (c[hi] - c[lo]) / (hi - lo)[:, None]
 
 
-def _principal(points: np.ndarray) -> tuple[float, np.ndarray]:
-    """Direction (mod pi) and centroid of points by total least squares."""
-    c = points.mean(axis=0)
-    q = points - c
-    cov = q.T @ q
-    w, v = np.linalg.eigh(cov)
-    u = v[:, int(np.argmax(w))]
-    return float(np.mod(np.arctan2(u[1], u[0]), np.pi)), c
+@dataclass(kw_only=True)
+class _Run(Strip):
+    """One straight run of one walk: the strip of its points."""
 
-
-@dataclass
-class _Run:
-    phi: float
-    centre: np.ndarray
-    s0: float
-    s1: float
     points: np.ndarray
     walk: tuple[int, int, int] = (-1, 0, 0)
     """Which trace (index in the document's traces) and which of its points, i to j."""
@@ -237,27 +220,31 @@ def walk_runs(doc: Document, params: NetworkParams) -> tuple[list[_Run], np.ndar
             if np.hypot(*(smooth[j] - smooth[i])) < params.min_run_m:
                 continue
             pts = raw[i : j + 1]
-            phi, c = _principal(pts)
-            s = (pts - c) @ direction(phi)
-            runs.append(_Run(phi, c, float(s.min()), float(s.max()), pts, (ti, i, j)))
+            fit = Strip.fit(pts)
+            runs.append(_Run(fit.phi, fit.centre, fit.s0, fit.s1, points=pts, walk=(ti, i, j)))
             used[i : j + 1] = True
         if (~used).any():
             loose.append(raw[~used])
     return runs, (np.vstack(loose) if loose else np.zeros((0, 2)))
 
 
-def _same_hallway(a: _Run, b: _Run, params: NetworkParams) -> bool:
-    """Whether two runs walk along the same hallway."""
-    if abs(float(angle_diff_pi(a.phi, b.phi))) > np.radians(params.merge_angle_deg):
+def _parallel_within(a: Strip, b: Strip, params: NetworkParams, across: float) -> bool:
+    """Whether ``b`` runs within ``merge_angle_deg`` of ``a``'s direction with its
+    centre within ``across`` metres of ``a``'s axis."""
+    if a.angle_to(b) > np.radians(params.merge_angle_deg):
         return False
-    for p, q in ((a, b), (b, a)):
-        if abs(float((q.centre - p.centre) @ normal(p.phi))) > params.merge_offset_m:
-            return False
-    u = direction(a.phi)
-    sb = (b.points[[0, -1]] - a.centre) @ u
-    lo, hi = float(sb.min()), float(sb.max())
-    gap = max(lo - a.s1, a.s0 - hi, 0.0)
-    return gap <= params.merge_gap_m
+    return abs(float(a.offset(b.centre))) <= across
+
+
+def _same_hallway(a: _Run, b: _Run, params: NetworkParams) -> bool:
+    """Whether two runs walk along the same hallway: parallel, each within
+    ``merge_offset_m`` of the other's axis, and ``b``'s walked ends at most
+    ``merge_gap_m`` beyond ``a``'s extent."""
+    if not _parallel_within(a, b, params, params.merge_offset_m):
+        return False
+    if abs(float(b.offset(a.centre))) > params.merge_offset_m:
+        return False
+    return a.overlap(*a.extent_along(b.points[[0, -1]])) >= -params.merge_gap_m
 
 
 class _UnionFind:
@@ -280,10 +267,7 @@ def group_runs(runs: list[_Run], params: NetworkParams) -> list[list[int]]:
     """Runs grouped into hallways (union-find over near pairs from an STRtree)."""
     if not runs:
         return []
-    lines = [
-        LineString([r.centre + r.s0 * direction(r.phi), r.centre + r.s1 * direction(r.phi)])
-        for r in runs
-    ]
+    lines = [r.centreline() for r in runs]
     tree = shapely.STRtree(lines)
     reach = max(params.merge_offset_m, params.merge_gap_m)
     left, right = tree.query(lines, predicate="dwithin", distance=reach)
@@ -297,73 +281,105 @@ def group_runs(runs: list[_Run], params: NetworkParams) -> list[list[int]]:
     return list(groups.values())
 
 
-def _segment_from(runs: list[_Run]) -> tuple[float, np.ndarray, float, float, np.ndarray]:
-    """Direction, centre, extent and points of a group of runs."""
-    pts = np.vstack([r.points for r in runs])
-    phi, c = _principal(pts)
-    s = (pts - c) @ direction(phi)
-    return phi, c, float(s.min()), float(s.max()), pts
+def _duplicates(a: Segment, b: Segment, params: NetworkParams) -> bool:
+    """Whether two segments are one hallway walked by walks placed a little apart:
+    parallel, ``b`` within ``merge_offset_m`` of ``a``'s axis, overlapping along it or
+    at most ``merge_gap_m`` apart."""
+    return (
+        _parallel_within(a, b, params, params.merge_offset_m)
+        and a.overlap_of(b) >= -params.merge_gap_m
+    )
 
 
 def _merge_duplicates(segments: list[Segment], params: NetworkParams) -> list[Segment]:
-    """Parallel segments that overlap along and lie within a hallway width of each
-    other are one hallway walked by walks placed a little apart: merged."""
-    merged = True
-    while merged:
-        merged = False
-        for i in range(len(segments)):
-            for j in range(i + 1, len(segments)):
-                a, b = segments[i], segments[j]
-                if abs(float(angle_diff_pi(a.phi, b.phi))) > np.radians(params.merge_angle_deg):
-                    continue
-                if abs(float(a.offset(b.centre[None])[0])) > params.merge_offset_m:
-                    continue
-                sb = a.station(b.centre[None] + np.array([[b.s0], [b.s1]]) * direction(b.phi))
-                if min(a.s1, sb.max()) - max(a.s0, sb.min()) < -params.merge_gap_m:
-                    continue
-                pts = np.vstack([a.points, b.points])
-                phi, c = _principal(pts)
-                s = (pts - c) @ direction(phi)
-                segments[i] = Segment(a.id, phi, c, float(s.min()), float(s.max()), pts)
-                segments[i].runs = a.runs + b.runs
-                del segments[j]
-                merged = True
-                break
-            if merged:
-                break
-    return segments
+    """Duplicate segments (:func:`_duplicates`) merged until no pair is left: the first
+    pair found (in list order) becomes one segment fitted to both their points, in the
+    first one's place, and the search starts again."""
+    # Only the pairs that may be parallel and near are tested (see _maybe_parallel),
+    # in the same order; after a merge, the merged segment's row and column are redone.
+    near = _maybe_parallel(segments, segments, params, params.merge_offset_m)
+    while True:
+        rows, cols = np.nonzero(np.triu(near, 1))  # row by row: the list order
+        pair = next(
+            (
+                (i, j)
+                for i, j in zip(rows.tolist(), cols.tolist(), strict=True)
+                if _duplicates(segments[i], segments[j], params)
+            ),
+            None,
+        )
+        if pair is None:
+            return segments
+        i, j = pair
+        a, b = segments[i], segments[j]
+        segments[i] = Segment.of(np.vstack([a.points, b.points]), a.runs + b.runs, a.id)
+        del segments[j]
+        near = np.delete(np.delete(near, j, axis=0), j, axis=1)
+        near[i, :] = _maybe_parallel(segments[i : i + 1], segments, params, params.merge_offset_m)[0]
+        near[:, i] = _maybe_parallel(segments, segments[i : i + 1], params, params.merge_offset_m)[:, 0]
+
+
+def _maybe_parallel(
+    first: list[Segment], second: list[Segment], params: NetworkParams, across: float
+) -> np.ndarray:
+    """Which pairs (a, b) of ``first`` x ``second`` may pass :func:`_parallel_within`
+    (a mask, rows ``first``): its two tests on every pair at once, with a little slack,
+    so that no pair that passes is left out; callers make the exact test on these
+    alone (a test of every pair, one at a time, was most of the network's cost on a
+    5,000-landmark floor). Both tests are of directions and centres only."""
+    phi_a = np.array([s.phi for s in first], dtype=np.float64)[:, None]
+    phi_b = np.array([s.phi for s in second], dtype=np.float64)[None, :]
+    ca = np.array([s.centre for s in first], dtype=np.float64).reshape(-1, 2)
+    cb = np.array([s.centre for s in second], dtype=np.float64).reshape(-1, 2)
+    out = np.zeros((len(first), len(second)), dtype=bool)
+    turn_limit = np.radians(params.merge_angle_deg) + 1e-9
+    for lo in range(0, len(first), 1024):  # rows in blocks: memory stays bounded
+        rows = slice(lo, lo + 1024)
+        turn = np.abs(angle_diff_pi(phi_a[rows], phi_b))
+        dx = cb[None, :, 0] - ca[rows, None, 0]
+        dy = cb[None, :, 1] - ca[rows, None, 1]
+        off = dx * -np.sin(phi_a[rows]) + dy * np.cos(phi_a[rows])
+        out[rows] = (turn <= turn_limit) & (np.abs(off) <= across + 1e-6)
+    return out
+
+
+def _bundle_of(a: Segment, b: Segment, params: NetworkParams, limit: float) -> bool:
+    """Whether the shorter ``b`` is a bundle of ``a``: parallel, within ``limit`` of its
+    axis, overlapping along at least ``bundle_overlap`` of ``b``'s length."""
+    return (
+        _parallel_within(a, b, params, limit)
+        and a.overlap_of(b) >= params.bundle_overlap * b.length
+    )
 
 
 def _merge_bundles(segments: list[Segment], params: NetworkParams, width: float) -> list[Segment]:
     """Parallel segments a few metres apart along most of their length become one
     hallway with an offset bundle (``NetworkParams.bundle_widths``); the longer one is
-    the hallway. Pairs are taken longest first, so the result does not depend on the
-    order of the walks."""
+    the hallway, its extent grown over the bundle's points. Pairs are taken longest
+    first, so the result does not depend on the order of the walks."""
     limit = params.bundle_widths * width
     if limit <= params.merge_offset_m or len(segments) < 2:
         return segments
     order = sorted(range(len(segments)), key=lambda i: (-segments[i].length, i))
+    rank = {k: n for n, k in enumerate(order)}
+    # Merging leaves directions and centres as they are, so the pairs that may be
+    # parallel and near are found once (see _maybe_parallel); the others would fail.
+    near = _maybe_parallel(segments, segments, params, limit)
     gone: set[int] = set()
     for i in order:
         if i in gone:
             continue
         a = segments[i]
-        for j in order:
+        for j in sorted(np.flatnonzero(near[i]).tolist(), key=rank.__getitem__):
             if j == i or j in gone or segments[j].length > a.length:
                 continue
             b = segments[j]
-            if abs(float(angle_diff_pi(a.phi, b.phi))) > np.radians(params.merge_angle_deg):
-                continue
-            if abs(float(a.offset(b.centre[None])[0])) > limit:
-                continue
-            sb = a.station(np.array([b.point(b.s0), b.point(b.s1)]))
-            overlap = min(a.s1, sb.max()) - max(a.s0, sb.min())
-            if overlap < params.bundle_overlap * b.length:
+            if not _bundle_of(a, b, params, limit):
                 continue
             a.bundles += [b.points, *b.bundles]
             a.runs += b.runs
-            st = a.station(b.points)
-            a.s0, a.s1 = min(a.s0, float(st.min())), max(a.s1, float(st.max()))
+            lo, hi = a.extent_along(b.points)
+            a.s0, a.s1 = min(a.s0, lo), max(a.s1, hi)
             gone.add(j)
     return [s for k, s in enumerate(segments) if k not in gone]
 
@@ -376,7 +392,7 @@ def find_junctions(
     if len(segments) < 2:
         return []
     reach = params.reach_m
-    lines = [LineString([s.point(s.s0), s.point(s.s1)]) for s in segments]
+    lines = [s.centreline() for s in segments]
     tree = shapely.STRtree(lines)
     left, right = tree.query(lines, predicate="dwithin", distance=2 * reach)
     found = []
@@ -384,7 +400,7 @@ def find_junctions(
         if i >= j:
             continue
         a, b = segments[i], segments[j]
-        angle = abs(float(angle_diff_pi(a.phi, b.phi)))
+        angle = a.angle_to(b)
         if angle < np.radians(params.min_junction_deg):
             continue
         ua, ub = direction(a.phi), direction(b.phi)
@@ -412,10 +428,10 @@ def build_network(doc: Document, params: NetworkParams | None = None) -> Hallway
     params = params or NetworkParams()
     runs, loose = walk_runs(doc, params)
     groups = group_runs(runs, params)
-    raw = []
-    for g in groups:
-        phi, c, s0, s1, pts = _segment_from([runs[k] for k in g])
-        raw.append(Segment("", phi, c, s0, s1, pts, runs=[runs[k].walk for k in g]))
+    raw = [
+        Segment.of(np.vstack([runs[k].points for k in g]), [runs[k].walk for k in g])
+        for g in groups
+    ]
     raw = _merge_duplicates(raw, params)
     hallway_traces = [t for t in doc.traces if t.kind == "hallway"]
     width = estimate_hallway_width(hallway_traces, best_estimates(doc))
@@ -437,13 +453,76 @@ def _chain(s: Segment, pts: np.ndarray, spacing: float, nodes: list[np.ndarray])
     st_pts, off_pts = s.station(pts), s.offset(pts)
     lo, hi = float(st_pts.min()), float(st_pts.max())
     count = max(1, int(np.ceil((hi - lo) / spacing)))
-    chain = []
-    for st in np.linspace(lo, hi, count + 1):
-        near = np.abs(st_pts - st) <= 0.5 * spacing
-        off = float(np.median(off_pts[near] if near.any() else off_pts))
-        nodes.append(s.point(float(st)) + off * normal(s.phi))
-        chain.append(len(nodes) - 1)
+    stations = np.linspace(lo, hi, count + 1)
+    off = _near_medians(st_pts, off_pts, stations, NEAR_NODE * spacing, float(np.median(off_pts)))
+    chain = list(range(len(nodes), len(nodes) + len(stations)))
+    nodes.extend(_node_points(s, stations, off))
     return chain
+
+
+def _near_medians(
+    st_pts: np.ndarray, off_pts: np.ndarray, stations: np.ndarray, radius: float, empty: float
+) -> np.ndarray:
+    """For each station, the median offset of the points at most ``radius`` from it
+    along (``empty`` where there is none). The points are sorted by station once and
+    each station looks at its window only (a scan of every point per station was
+    quadratic in a hallway's length)."""
+    order = np.argsort(st_pts, kind="stable")
+    st_sorted, off_sorted = st_pts[order], off_pts[order]
+    slack = 1e-9 * (1.0 + radius + float(np.abs(stations).max(initial=0.0)))
+    lo = np.searchsorted(st_sorted, stations - radius - slack, side="left")
+    hi = np.searchsorted(st_sorted, stations + radius + slack, side="right")
+    out = np.full(len(stations), empty, dtype=np.float64)
+    # Every (station, point) of the windows at once, then the exact test.
+    size = hi - lo
+    owner = np.repeat(np.arange(len(stations)), size)
+    first = np.repeat(np.cumsum(size) - size, size)
+    idx = np.repeat(lo, size) + np.arange(int(size.sum())) - first
+    near = np.abs(st_sorted[idx] - stations[owner]) <= radius
+    owner, values = owner[near], off_sorted[idx[near]]
+    count = np.bincount(owner, minlength=len(stations))
+    start = np.cumsum(count) - count
+    # The medians of the stations with m points each, as one (stations, m) array.
+    for m in np.unique(count[count > 0]).tolist():
+        rows = np.flatnonzero(count == m)
+        out[rows] = np.median(values[start[rows, None] + np.arange(m)[None, :]], axis=1)
+    return out
+
+
+def _node_points(s: Segment, stations: np.ndarray, off: np.ndarray) -> list[np.ndarray]:
+    """The points at ``stations`` along ``s``'s axis and ``off`` across it, one a row
+    (as ``s.point(st) + off * normal``, all at once)."""
+    on_axis = s.centre[None, :] + stations[:, None] * direction(s.phi)[None, :]
+    return list(on_axis + off[:, None] * normal(s.phi)[None, :])
+
+
+class _NodeGrid:
+    """Junction nodes hashed by cells of ``radius``: the first node within ``radius``
+    of a point is found among the 3 x 3 cells around it, not by a scan of every node
+    (quadratic in the junctions: the 20,000-landmark grid has 40,000)."""
+
+    def __init__(self, radius: float):
+        self.radius = radius
+        self.cells: dict[tuple[int, int], list[int]] = {}
+
+    def _cell(self, x: np.ndarray) -> tuple[int, int]:
+        return int(np.floor(x[0] / self.radius)), int(np.floor(x[1] / self.radius))
+
+    def first_within(self, x: np.ndarray, nodes: list[np.ndarray]) -> int | None:
+        """The lowest-numbered node closer than ``radius`` to ``x``, if any."""
+        cx, cy = self._cell(x)
+        near = [
+            n
+            for dx in (-1, 0, 1)
+            for dy in (-1, 0, 1)
+            for n in self.cells.get((cx + dx, cy + dy), ())
+            if np.hypot(*(nodes[n] - x)) < self.radius
+        ]
+        return min(near) if near else None
+
+    def add(self, n: int, x: np.ndarray) -> None:
+        """Hash node ``n`` at ``x``."""
+        self.cells.setdefault(self._cell(x), []).append(n)
 
 
 def _with_nodes(
@@ -457,22 +536,23 @@ def _with_nodes(
     nodes: list[np.ndarray] = []
     junctions: list[Junction] = []
     at: dict[int, list[tuple[float, int]]] = {i: [] for i in range(len(segments))}
+    at_nodes: dict[int, set[int]] = {i: set() for i in range(len(segments))}
+    grid = _NodeGrid(NEAR_NODE * params.node_spacing_m)
     for i, j, x, kind, angle in crossings:
         # Junctions within a node spacing of each other share a node (a crossing of
         # three hallways, or two crossings a hallway width apart).
-        node = next(
-            (n for n, p in enumerate(nodes) if np.hypot(*(p - x)) < 0.5 * params.node_spacing_m),
-            None,
-        )
+        node = grid.first_within(x, nodes)
         if node is None:
             node = len(nodes)
             nodes.append(x)
+            grid.add(node, x)
         a, b = segments[i], segments[j]
         junctions.append(Junction(f"J{len(junctions) + 1}", (a.id, b.id), x, node, kind, angle))
         for k, s in ((i, a), (j, b)):
             st = float(s.station(x[None])[0])
-            if all(n != node for _, n in at[k]):
+            if node not in at_nodes[k]:
                 at[k].append((st, node))
+                at_nodes[k].add(node)
     edges: list[tuple[int, int]] = []
     spacing = params.node_spacing_m
     for k, s in enumerate(segments):
@@ -485,13 +565,18 @@ def _with_nodes(
         st_pts = s.station(s.points)
         off_pts = s.offset(s.points)
         entries = list(fixed)
-        for st in stations:
-            if any(abs(st - f) < 0.5 * spacing for f, _ in fixed):
-                continue
-            near = np.abs(st_pts - st) <= 0.5 * spacing
-            off = float(np.median(off_pts[near])) if near.any() else 0.0
-            nodes.append(s.point(st) + off * normal(s.phi))
-            entries.append((float(st), len(nodes) - 1))
+        # A station gives way to a junction's node closer than NEAR_NODE spacings: the
+        # nearest junction stations are its neighbours among the sorted ones.
+        free = np.ones(len(stations), dtype=bool)
+        if fixed:
+            f = np.array([st for st, _ in fixed], dtype=np.float64)
+            k = np.searchsorted(f, stations)
+            for side in (np.clip(k - 1, 0, len(f) - 1), np.clip(k, 0, len(f) - 1)):
+                free &= ~(np.abs(stations - f[side]) < NEAR_NODE * spacing)
+        kept = stations[free]
+        off = _near_medians(st_pts, off_pts, kept, NEAR_NODE * spacing, 0.0)
+        entries += [(float(st), len(nodes) + n) for n, st in enumerate(kept.tolist())]
+        nodes.extend(_node_points(s, kept, off))
         entries.sort()
         s.stations = [st for st, _ in entries]
         s.nodes = [n for _, n in entries]

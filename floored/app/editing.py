@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from shapely.geometry import LineString
 
 from floored.app import edits
@@ -11,6 +12,7 @@ from floored.app.layers import MapScene
 from floored.app.session import Session
 from floored.commands import Command, MacroCommand
 from floored.geometry import ring_polygon
+from floored.model import turn_points
 
 MIN_MOVE = 1e-6
 """Metres; a drag shorter than this changes nothing and makes no undo step."""
@@ -105,22 +107,15 @@ class Editor:
             return False
         cx, cy = centre
         angle = math.radians(degrees)
-        c, s = math.cos(angle), math.sin(angle)
         walls = {w.id: w for w in self.session.current_map().walls}
         commands: list[Command] = []
         for kind, ident in self.scene.selected_elements():
             if kind == "room":
                 commands.append(edits.rotate_room(ident, angle, cx, cy))
             elif ident in walls:
-                for end in ("a", "b"):
-                    x, y = getattr(walls[ident], end)
-                    commands.append(
-                        edits.move_wall_end(
-                            ident,
-                            end,
-                            cx + c * (x - cx) - s * (y - cy),
-                            cy + s * (x - cx) + c * (y - cy),
-                        )
-                    )
+                wall = walls[ident]
+                ends = turn_points(np.array([wall.a, wall.b], dtype=np.float64), angle, centre)
+                for end, (x, y) in zip(("a", "b"), ends, strict=True):
+                    commands.append(edits.move_wall_end(ident, end, float(x), float(y)))
         text = f"Rotate the selection by {degrees:+.1f}° about ({cx:.2f}, {cy:.2f})"
         return self._one_step(text, commands)

@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from floored.commands import MapCommand
-from floored.model import Circle, FloorMap, Room, Wall
+from floored.model import FloorMap, Room, Wall, transform_map
 
 
 def _room(plan: FloorMap, room_id: str) -> Room:
@@ -33,29 +33,18 @@ def move_room(room_id: str, dx: float, dy: float) -> MapCommand:
     """Translate a room by (dx, dy) metres."""
 
     def edit(plan: FloorMap) -> None:
-        room = _room(plan, room_id)
-        room.polygon = np.asarray(room.polygon, dtype=np.float64) + np.array([dx, dy])
-        if room.circle is not None:
-            c = room.circle
-            room.circle = Circle(c.cx + dx, c.cy + dy, c.r)
+        _room(plan, room_id)  # a KeyError when the room is gone
+        transform_map(plan, shift=(dx, dy), only={("room", room_id)})
 
     return MapCommand(f"Move room {room_id} by ({dx:+.2f}, {dy:+.2f}) m", edit)
 
 
 def rotate_room(room_id: str, angle: float, cx: float, cy: float) -> MapCommand:
     """Turn a room by ``angle`` radians counter-clockwise about (cx, cy)."""
-    c, s = math.cos(angle), math.sin(angle)
-    rot = np.array([[c, -s], [s, c]])
-
-    def turn(points: np.ndarray) -> np.ndarray:
-        return (np.asarray(points, dtype=np.float64) - (cx, cy)) @ rot.T + (cx, cy)
 
     def edit(plan: FloorMap) -> None:
-        room = _room(plan, room_id)
-        room.polygon = turn(room.polygon)
-        if room.circle is not None:
-            ((nx, ny),) = turn(np.array([[room.circle.cx, room.circle.cy]]))
-            room.circle = Circle(float(nx), float(ny), room.circle.r)
+        _room(plan, room_id)  # a KeyError when the room is gone
+        transform_map(plan, angle=angle, about=(cx, cy), only={("room", room_id)})
 
     return MapCommand(f"Rotate room {room_id} by {math.degrees(angle):+.1f}°", edit)
 
@@ -100,9 +89,8 @@ def move_wall(wall_id: str, dx: float, dy: float) -> MapCommand:
     """Translate a whole wall by (dx, dy) metres."""
 
     def edit(plan: FloorMap) -> None:
-        wall = _wall(plan, wall_id)
-        wall.a = (wall.a[0] + dx, wall.a[1] + dy)
-        wall.b = (wall.b[0] + dx, wall.b[1] + dy)
+        _wall(plan, wall_id)  # a KeyError when the wall is gone
+        transform_map(plan, shift=(dx, dy), only={("wall", wall_id)})
 
     return MapCommand(f"Move wall {wall_id} by ({dx:+.2f}, {dy:+.2f}) m", edit)
 

@@ -13,7 +13,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from shapely.geometry import LineString
 
 from floored.cues import Cue, CueOptions, Degrees, Feedback, Proposal, option
 from floored.cues.toolkit import (
@@ -21,6 +20,7 @@ from floored.cues.toolkit import (
     HallwayEvidence,
     HallwayStraight,
     SideWall,
+    Strip,
     WallLine,
     assign_landmarks,
     best_position,
@@ -35,6 +35,11 @@ HALLWAY_CONFIDENCE = {"walls": 0.9, "wall+traces": 0.75, "traces": 0.6}
 on one side, or traces alone."""
 SHORT_HALLWAY_M = 10.0
 """A segment shorter than this is less sure to be a hallway (a wide turn, a lobby)."""
+SHORT_HALLWAY_FACTOR = 0.6
+"""... and its confidence is scaled by this."""
+WALL_BEYOND_M = 1.0
+"""A proposed wall is drawn this far past its outermost landmarks (a landmark is rarely
+at the very end of its wall)."""
 
 
 @dataclass(frozen=True)
@@ -60,7 +65,7 @@ class WallOptions(CueOptions):
 def hallway_confidence(e: HallwayEvidence) -> float:
     """How sure a straight hallway is: by its evidence (:data:`HALLWAY_CONFIDENCE`),
     less for a segment shorter than :data:`SHORT_HALLWAY_M`."""
-    short = 1.0 if e.segment.length >= SHORT_HALLWAY_M else 0.6
+    short = 1.0 if e.segment.length >= SHORT_HALLWAY_M else SHORT_HALLWAY_FACTOR
     return HALLWAY_CONFIDENCE[e.source] * short
 
 
@@ -119,7 +124,7 @@ class CollinearWalls(Cue):
             hallway_confidence(e),
             HallwayStraight(PENDING, s.id, float(e.width), float(e.width_sd)),
             label=f"hallway {s.id} straight",
-            geometry=LineString([s.point(s.s0), s.point(s.s1)]).buffer(0.5 * e.width),
+            geometry=s.centreline().buffer(0.5 * e.width),
             evidence={
                 "length_m": s.length,
                 "width_m": e.width,
@@ -137,10 +142,7 @@ class CollinearWalls(Cue):
             if e is not None
             else "one wall along no walked hallway"
         )
-        feet = line.project(np.array([best_position(doc, lid)[:2] for lid in w.landmarks]))
-        u = np.array([np.cos(line.phi), np.sin(line.phi)])
-        s = feet @ u
-        pts = np.array([feet[int(np.argmin(s))] - u, feet[int(np.argmax(s))] + u])
+        wall = Strip.on_line(line, np.array([best_position(doc, lid)[:2] for lid in w.landmarks]))
         constraint = WallLine(
             PENDING, tuple(w.landmarks), float(line.phi), float(line.d), w.segment, w.side
         )
@@ -155,7 +157,7 @@ class CollinearWalls(Cue):
             wall_confidence(w, e is not None),
             constraint,
             label=f"wall of {', '.join(w.landmarks)}",
-            geometry=LineString(pts),
+            geometry=wall.centreline(WALL_BEYOND_M),
             evidence={
                 "landmarks": n,
                 "samples": w.vote.samples,

@@ -14,7 +14,8 @@ from __future__ import annotations
 
 import numpy as np
 import shapely
-from shapely.geometry import LineString, Polygon
+from shapely.geometry import LineString, MultiPolygon, Polygon
+from shapely.geometry.base import BaseGeometry
 
 from floored.geometry import exterior_ring, polygon_parts, ring_polygon, union
 from floored.model import (
@@ -33,6 +34,11 @@ MIN_HALLWAY_WIDTH = 1.0
 MAX_HALLWAY_WIDTH = 6.0
 NEAR_TRACE = 4.0
 """A landmark farther than this from every hallway trace says nothing about its width."""
+RINGS_ALONE = 1000
+"""Rings of an area from which :func:`simplified` simplifies them one by one."""
+TRACE_PIECE = 32
+"""Points of a walk per piece in the width estimate's STRtree (see
+:func:`estimate_hallway_width`)."""
 SIMPLIFY = 0.05
 """Metres of outline simplification: below what a surveyor can see, keeps files small."""
 
@@ -89,10 +95,23 @@ def estimate_hallway_width(traces: list[Trace], estimates: list[LandmarkEstimate
     if not traces or not estimates:
         return DEFAULT_HALLWAY_WIDTH
     # Each landmark's nearest trace through an STRtree: the distance to the union of
-    # all traces cost n^2 on large floors (38 of 48 s of a 5,000-landmark export).
-    tree = shapely.STRtree([LineString(t.points) for t in traces])
+    # all traces cost n^2 on large floors (38 of 48 s of a 5,000-landmark export). The
+    # tree holds pieces of TRACE_PIECE points of each trace, so a query measures the
+    # pieces near it, not whole walks (a 4 km walk is near every landmark along it:
+    # 260 of 430 s of the 20,000-landmark grid's network). A distance to a walk is the
+    # least to its pieces; one per landmark and walk, as with whole walks.
+    pieces, owner = [], []
+    for k, t in enumerate(traces):
+        pts = np.asarray(t.points, dtype=np.float64)
+        for start in range(0, max(len(pts) - 1, 1), TRACE_PIECE - 1):
+            pieces.append(LineString(pts[start : start + TRACE_PIECE]))
+            owner.append(k)
+    tree = shapely.STRtree(pieces)
     points = shapely.points([(e.x, e.y) for e in estimates])
-    _, d = tree.query_nearest(points, max_distance=NEAR_TRACE, return_distance=True)
+    (which, piece), d = tree.query_nearest(points, max_distance=NEAR_TRACE, return_distance=True)
+    walk = np.asarray(owner, dtype=np.int64)[piece]
+    _, first = np.unique(np.column_stack([which, walk]), axis=0, return_index=True)
+    d = d[np.sort(first)]
     d = d[d < NEAR_TRACE]
     if len(d) == 0:
         return DEFAULT_HALLWAY_WIDTH
@@ -105,10 +124,48 @@ def trace_hallways(traces: list[Trace], width: float) -> list[Hallway]:
         return []
     area = union(LineString(t.points).buffer(width / 2, cap_style="flat") for t in traces)
     hallways = []
-    for i, part in enumerate(polygon_parts(area.simplify(SIMPLIFY)), start=1):
+    for i, part in enumerate(polygon_parts(simplified(area, SIMPLIFY)), start=1):
         holes = [np.asarray(r.coords)[:-1] for r in part.interiors]
         hallways.append(Hallway(id=f"H{i}", polygon=exterior_ring(part), holes=holes))
     return hallways
+
+
+def simplified(area: BaseGeometry, tolerance: float) -> BaseGeometry:
+    """``area.simplify(tolerance)`` (topology preserved), ring by ring when no two of
+    its rings come within twice ``tolerance`` of each other.
+
+    GEOS checks every simplified ring against the others, which grew much faster than
+    the area (the 20,000-landmark grid's hallways, one part with 40,000 holes: 5 s for
+    1,500 holes, 178 s for 6,200). A simplified section stays within ``tolerance`` of
+    the ring it comes from, so rings farther apart than twice that cannot meet and are
+    simplified alone to the very same rings; otherwise the whole area is simplified as
+    before."""
+    if not isinstance(area, Polygon | MultiPolygon) or area.is_empty:
+        return area.simplify(tolerance)
+    parts = list(area.geoms) if isinstance(area, MultiPolygon) else [area]
+    rings = [[p.exterior, *p.interiors] for p in parts]
+    flat = [r for rs in rings for r in rs]
+    # Few rings: GEOS is quicker than the check of the rings' distances (same result).
+    if len(flat) <= RINGS_ALONE or _rings_near(flat, 2.0 * tolerance):
+        return area.simplify(tolerance)
+    alone = shapely.simplify(shapely.polygons(flat), tolerance, preserve_topology=True)
+    out, k = [], 0
+    for rs in rings:
+        own = [np.asarray(g.exterior.coords) for g in alone[k : k + len(rs)]]
+        out.append(Polygon(own[0], own[1:]))
+        k += len(rs)
+    return out[0] if isinstance(area, Polygon) else MultiPolygon(out)
+
+
+def _rings_near(rings: list, distance: float) -> bool:
+    """Whether two of ``rings`` come within ``distance`` of each other (by their
+    segments in an STRtree, so a ring around many others costs no more than they)."""
+    coords, which = shapely.get_coordinates(rings, return_index=True)
+    same = which[:-1] == which[1:]
+    segments = shapely.linestrings(np.stack([coords[:-1][same], coords[1:][same]], axis=1))
+    owner = which[:-1][same]
+    left, right = shapely.STRtree(segments).query(segments, predicate="dwithin", distance=distance)
+    return bool(np.any(owner[left] != owner[right]))
 
 
 def room_walks(doc: Document) -> dict[str, Trace]:

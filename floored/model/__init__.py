@@ -20,6 +20,7 @@ from floored.model.elements import (
     Wall,
 )
 from floored.model.samples import SAMPLE_FIELDS, Samples, normalise_phi
+from floored.model.transform import transform_map, turn_points
 
 __all__ = [
     "CORNER_STATUSES",
@@ -44,4 +45,6 @@ __all__ = [
     "TruthLandmark",
     "Wall",
     "normalise_phi",
+    "transform_map",
+    "turn_points",
 ]
