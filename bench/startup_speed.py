@@ -2,11 +2,16 @@
 
 Goals: ``floored export`` of the bundled lab to GeoJSON under 0.4 s; ``floored
 optimize`` of the lab no more than 2.5 times a plain load-and-export of the same
-document (7.5 times when the issue was filed). Then where the time of the slowest
-process goes: its imports by top-level package (``python -X importtime``) and the
-optimize report's cue and solve times.
+document (7.5 times when the issue was filed). Then where the optimize process's time
+goes, each part the difference of two whole processes timed the same way: the
+interpreter, the modules the export imports too, the modules only optimize imports
+(a process that imports exactly what ``floored optimize`` imports and does nothing
+else), the cues' child processes (``--no-isolate``) and the rest of the work (load,
+cues, solves, checks, save). Then, for one run each, the optimize phases in process,
+the report's cue and solve times, and the imports by top-level package (``python -X
+importtime``).
 
-    python bench/startup_speed.py [--runs 5]
+    python bench/startup_speed.py [--runs 7]
 """
 
 from __future__ import annotations
@@ -41,7 +46,45 @@ def commands(out: Path) -> dict[str, list[str]]:
         "floored optimize": [
             *py, "-m", "floored", "optimize", str(LAB), "-o", str(out / "lab-opt.floored.json"),
         ],
+        "floored optimize --no-isolate": [
+            *py, "-m", "floored", "optimize", str(LAB), "-o", str(out / "lab-opt2.floored.json"),
+            "--no-isolate",
+        ],
     }  # fmt: skip
+
+
+IMPORTED = r"""
+import sys, io, contextlib, floored.cli
+with contextlib.redirect_stdout(io.StringIO()):
+    floored.cli.main(sys.argv[1:])
+for name, module in list(sys.modules.items()):
+    if type(module).__name__ != "_LazyModule" and name not in ("__main__", "floored.__main__"):
+        print(name)
+"""
+
+IMPORT_ONLY = r"""
+import gc, importlib, sys
+import floored.cli
+floored.cli.defer_unused_imports()
+if sys.argv[2] == "hold":  # as optimize imports (floored/cli.py: _startup_without_collector)
+    gc.disable()
+for name in sys.argv[1].split(","):
+    try:
+        importlib.import_module(name)
+    except Exception:
+        pass
+"""
+
+
+def imports_only(cmd: list[str], hold_collector: bool) -> list[str]:
+    """A process that imports exactly the modules ``cmd`` (``python -m floored ...``)
+    imports, in the same order, and does nothing else; ``hold_collector``: without the
+    garbage collector, as ``floored optimize`` imports floored's modules."""
+    done = subprocess.run(
+        [cmd[0], "-c", IMPORTED, *cmd[3:]], capture_output=True, text=True, cwd=ROOT, check=True
+    )
+    hold = "hold" if hold_collector else "run"
+    return [cmd[0], "-c", IMPORT_ONLY, ",".join(done.stdout.split()), hold]
 
 
 def timed(cmd: list[str]) -> tuple[float, float]:
@@ -111,7 +154,7 @@ timer(floored.checks, "check_plan", "  of which the plan's checks")
 timer(floored.io.native, "save_document", "save (with its read-back)")
 t = time.perf_counter()
 floored.cli.main(sys.argv[1:])
-spent["whole command"] = time.perf_counter() - t
+spent["whole command (scipy and the solver imported in it)"] = time.perf_counter() - t
 for k, v in spent.items():
     print(f"{k}\t{v}")
 """
@@ -136,15 +179,40 @@ def report_times(cmd: list[str]) -> tuple[float, float]:
     return float("nan"), float("nan")
 
 
+EXPORT = "floored export (load + GeoJSON)"
+OPTIMIZE = "floored optimize"
+EXPORT_IMPORTS = "imports of export only"
+OPTIMIZE_IMPORTS = "imports of optimize only"
+
+
+def breakdown(times: dict[str, tuple[float, float]]) -> list[tuple[str, float, float]]:
+    """optimize's wall and CPU seconds by part, each the difference of two processes."""
+
+    def minus(a: str, b: str) -> tuple[float, float]:
+        return times[a][0] - times[b][0], times[a][1] - times[b][1]
+
+    interpreter = "python -c pass (the interpreter)"
+    rows = [
+        ("the interpreter", *times[interpreter]),
+        ("imports the export needs too", *minus(EXPORT_IMPORTS, interpreter)),
+        ("imports only optimize needs", *minus(OPTIMIZE_IMPORTS, EXPORT_IMPORTS)),
+        ("the cues' child processes (--isolate)", *minus(OPTIMIZE, f"{OPTIMIZE} --no-isolate")),
+        ("the work (load, cues, solves, checks, save)", *minus(f"{OPTIMIZE} --no-isolate", OPTIMIZE_IMPORTS)),
+    ]  # fmt: skip
+    return rows
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--runs", type=int, default=5, help="runs per process (best taken)")
+    parser.add_argument("--runs", type=int, default=7, help="runs per process (best taken)")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         cmds = commands(Path(tmp))
+        cmds[EXPORT_IMPORTS] = imports_only(cmds[EXPORT], hold_collector=False)
+        cmds[OPTIMIZE_IMPORTS] = imports_only(cmds[OPTIMIZE], hold_collector=True)
         times = best_of(cmds, args.runs)
-        export, export_cpu = times["floored export (load + GeoJSON)"]
-        optimize, optimize_cpu = times["floored optimize"]
+        export, export_cpu = times[EXPORT]
+        optimize, optimize_cpu = times[OPTIMIZE]
         load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
         print(
             f"whole processes, best of {args.runs} ({os.cpu_count()} cores, load "
@@ -164,14 +232,24 @@ def main() -> int:
             f"goal: optimize <= {RATIO_GOAL}x export: {optimize / export:.2f}x wall "
             f"({optimize_cpu / export_cpu:.2f}x CPU), {met_ratio}"
         )
-        cue_s, solve_s = report_times(cmds["floored optimize"])
+        floor, floor_cpu = times[OPTIMIZE_IMPORTS]
+        print(
+            f"  its imports alone: {floor / export:.2f}x the export wall "
+            f"({floor_cpu / export_cpu:.2f}x CPU); {RATIO_GOAL}x the export leaves "
+            f"{RATIO_GOAL * export - floor:.3f} s wall for everything else"
+        )
+        print(f"\n{OPTIMIZE} by part (differences of the processes above):")
+        print(f"  {'part':<46} {'wall s':>7} {'CPU s':>7} {'x export':>9}")
+        for label, wall, cpu in breakdown(times):
+            print(f"  {label:<46} {wall:>7.3f} {cpu:>7.3f} {wall / export:>8.2f}x")
+        cue_s, solve_s = report_times(cmds[OPTIMIZE])
         print(
             f"\nfloored optimize, in process: cues {cue_s:.3f} s, accepting/solving {solve_s:.3f} s"
         )
         print("\nfloored optimize by phase (one run, in process after the interpreter):")
-        for label, t in phases(cmds["floored optimize"]):
+        for label, t in phases(cmds[OPTIMIZE]):
             print(f"  {label:<50} {t:>7.3f} s")
-        for name in ("floored export (load + GeoJSON)", "floored optimize"):
+        for name in (EXPORT, OPTIMIZE):
             rows = import_breakdown(cmds[name])
             total = sum(t for _, t in rows)
             print(f"\nimports of {name} (one run, -X importtime): {total:.3f} s")

@@ -30,6 +30,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, TextIO
 
+from floored import formats
 from floored.errors import InputError, OutputError, one_line_error
 from floored.io.limits import Limits
 
@@ -37,9 +38,10 @@ if TYPE_CHECKING:
     from floored.model import Document
     from floored.registry import Registry
 
-EXPORT_FORMATS = ("geojson", "dxf", "png", "svg", "gpkg", "imdf", "osm")
-"""What ``--to`` takes; the PNG is the presentation plan. imdf and osm need the floor's
-georef (a floor without one fails with that message)."""
+EXPORT_FORMATS: tuple[str, ...] = formats.EXPORT_FORMATS
+"""What ``--to`` takes (:mod:`floored.formats`, as ``floored export --to``); the PNG is
+the presentation plan. imdf and osm need the floor's georef (a floor without one fails
+with that message)."""
 EXPORT_SUFFIXES = {"imdf": ".imdf.zip"}
 """An output's suffix where it is not ``.FORMAT`` (an IMDF archive is a ZIP)."""
 
@@ -292,7 +294,7 @@ def _optimize_floor(path: str, outputs: Sequence[str], options: BatchOptions) ->
 
 
 def _export(doc: Document, fmt: str, out: str) -> None:
-    if fmt == "geojson":
+    if fmt == formats.GEOJSON:
         from floored.io.geojson import export_geojson
 
         export_geojson(doc, out)

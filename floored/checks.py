@@ -9,7 +9,9 @@ after a cue's edit, whether the plan got clearly worse.
 
 Everything is vectorised with shapely 2 (prepared geometries, ``intersects_xy``, an
 STRtree for room pairs) so that floors of 2,000 landmarks, 500 rooms and 100,000 trace
-points check in a fraction of a second. Nothing is cached on the document.
+points check in a fraction of a second. Nothing is cached on the document. The module
+imports numpy and shapely only (the plan's traces come from :mod:`floored.adjust.plan`,
+imported when the first check runs), so importing it costs no scipy.
 """
 
 from __future__ import annotations
@@ -19,8 +21,6 @@ from dataclasses import dataclass, field
 import numpy as np
 import shapely
 import shapely.errors
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
 from shapely.geometry import LineString, Point
 from shapely.geometry.base import BaseGeometry
 
@@ -374,8 +374,7 @@ def _hallway_components(
     if len(parts) <= 1:
         return len(parts)
     i, j = shapely.STRtree(parts).query(parts, predicate="dwithin", distance=2 * HALLWAY_JOIN)
-    graph = coo_matrix((np.ones(len(i)), (i, j)), shape=(len(parts), len(parts)))
-    n, label = connected_components(graph, directed=False)
+    n, label = components(len(parts), i, j)
     if n > 1:
         area = np.bincount(label, shapely.area(parts), n)
         main = int(np.argmax(area))
@@ -401,6 +400,28 @@ def _hallway_components(
                 )
             )
     return int(n)
+
+
+def components(n: int, i: np.ndarray, j: np.ndarray) -> tuple[int, np.ndarray]:
+    """The connected components of the undirected graph of ``n`` nodes and the edges
+    ``(i[k], j[k])``: their number and each node's component, numbered in the order of
+    their first nodes (as ``scipy.sparse.csgraph.connected_components`` numbers them).
+
+    Label propagation with pointer jumping, in numpy: a component's label falls to its
+    smallest node in a few rounds, and the checks need not import scipy.sparse."""
+    label = np.arange(n)
+    i, j = np.asarray(i, dtype=np.intp), np.asarray(j, dtype=np.intp)
+    while True:
+        low = np.minimum(label[i], label[j])
+        new = label.copy()
+        np.minimum.at(new, i, low)
+        np.minimum.at(new, j, low)
+        new = new[new]  # each node jumps to its label's label
+        if np.array_equal(new, label):
+            break
+        label = new
+    roots, numbered = np.unique(label, return_inverse=True)
+    return len(roots), numbered.reshape(-1)
 
 
 def _names(one: str, many: str, ids: tuple[str, ...]) -> str:
@@ -467,4 +488,4 @@ def _unreachable_rooms(
     return count
 
 
-__all__ = ["Checks", "Problem", "check_plan", "compare_table"]
+__all__ = ["Checks", "Problem", "check_plan", "compare_table", "components"]

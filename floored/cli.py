@@ -11,15 +11,17 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import gc
 import json
 import os
 import sys
 import traceback
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 
 from floored import __version__
 from floored.errors import InputError, OutputError
+from floored.formats import ALL_STYLES, EXPORT_FORMATS, GEOJSON, GEOREF_REQUIRED
 
 EXIT_OK, EXIT_INTERNAL, EXIT_INPUT = 0, 1, 2
 EXIT_DONE_WITH_ERRORS = 3
@@ -39,6 +41,42 @@ class _UsageError(Exception):
 
 def _examples(*lines: str) -> str:
     return "example:\n" + "\n".join(f"  {line}" for line in lines)
+
+
+DEFERRED_MODULES = ("numpy.f2py", "numpy.testing")
+"""numpy submodules floored never uses that scipy's import would execute: its array-API
+layer (``scipy._lib.array_api_compat``) reads every attribute of numpy, which imports
+each of numpy's lazy submodules; numpy.f2py (a Fortran wrapper generator, with
+charset_normalizer) and numpy.testing (with unittest) cost about 0.15 s of every
+``floored optimize``. Deferred, they are executed only when something uses them."""
+
+
+def defer_unused_imports(names: Sequence[str] = DEFERRED_MODULES) -> list[str]:
+    """Make each of ``names`` not imported yet a lazy module (:class:`importlib.util.
+    LazyLoader`): importing it, or reading it as its package's attribute, is free, and
+    its code runs on the first use of one of its attributes, as Python's lazy imports
+    do. Returns the names deferred; a module that cannot be found is left alone."""
+    import importlib.util
+
+    deferred = []
+    for name in names:
+        if name in sys.modules:
+            continue
+        try:
+            spec = importlib.util.find_spec(name)
+        except (ImportError, ValueError):
+            continue
+        if spec is None or spec.loader is None or not hasattr(spec.loader, "exec_module"):
+            continue
+        spec.loader = importlib.util.LazyLoader(spec.loader)
+        module = importlib.util.module_from_spec(spec)
+        sys.modules[name] = module
+        spec.loader.exec_module(module)
+        parent, _, child = name.rpartition(".")
+        if parent in sys.modules:
+            setattr(sys.modules[parent], child, module)
+        deferred.append(name)
+    return deferred
 
 
 # ---------------------------------------------------------------- commands
@@ -131,7 +169,7 @@ def cmd_export(args: argparse.Namespace) -> int:
     if georef is not None:
         doc.georef = georef  # overrides the document's own, for this export only
     _refuse_overwrite(args)
-    if args.to == "geojson":
+    if args.to == GEOJSON:
         from floored.io.geojson import export_geojson
 
         export_geojson(doc, args.output)
@@ -196,10 +234,40 @@ def _parse_sets(items: list[str]) -> dict[str, dict[str, str]]:
 
 def cmd_optimize(args: argparse.Namespace) -> int:
     """Run the structure cues headless and write the optimised document."""
-    from floored.io.native import load_document, save_document
-    from floored.pipeline import optimize
+    with _startup_without_collector() as started:
+        from floored.io.native import load_document, save_document
 
-    doc = load_document(args.doc)  # first: a bad or too large document fails at once
+        doc = load_document(args.doc)  # first: a bad or too large document fails at once
+        # The pipeline and the solver stack (scipy, OpenCV) every run needs, imported now,
+        # in this process: each cue's child process (--isolate) starts with them loaded.
+        import floored.adjust.engine  # noqa: F401
+        import floored.checks  # noqa: F401
+        from floored.pipeline import optimize
+
+        started()  # plugins are imported with the collector on: their code is not ours
+        registry, cue_ids, sets = _optimize_inputs(args)
+        report = optimize(
+            doc,
+            registry,
+            cue_ids=cue_ids,
+            params=sets,
+            timeout=_cue_timeout(args),
+            feedback=_progress_feedback(),
+            isolate=args.isolate,
+        )
+        save_document(doc, args.output)
+    _progress_done()
+    print(report.table())
+    print(f"wrote {args.output}")
+    if not report.ok:
+        print("floored: done with errors (see the report); exit status 3", file=sys.stderr)
+        return EXIT_DONE_WITH_ERRORS
+    return EXIT_OK
+
+
+def _optimize_inputs(args: argparse.Namespace):  # noqa: ANN202 - a Registry, imported lazily
+    """optimize's registry, --cues (None: all) and --set values, checked against the
+    cues' manifests (no cue is imported)."""
     from floored.cues.options import check_values
 
     registry = _registry(args)
@@ -217,23 +285,40 @@ def cmd_optimize(args: argparse.Namespace) -> int:
         if cue_id not in loaded:
             raise InputError(f"--set: unknown cue {cue_id!r} (loaded: {', '.join(loaded)})")
         check_values(loaded[cue_id].options, values, cue_id)  # from the manifest: no import
-    report = optimize(
-        doc,
-        registry,
-        cue_ids=cue_ids,
-        params=sets,
-        timeout=_cue_timeout(args),
-        feedback=_progress_feedback(),
-        isolate=args.isolate,
-    )
-    save_document(doc, args.output)
-    _progress_done()
-    print(report.table())
-    print(f"wrote {args.output}")
-    if not report.ok:
-        print("floored: done with errors (see the report); exit status 3", file=sys.stderr)
-        return EXIT_DONE_WITH_ERRORS
-    return EXIT_OK
+    return registry, cue_ids, sets
+
+
+@contextlib.contextmanager
+def _startup_without_collector() -> Iterator[Callable[[], None]]:
+    """Hold Python's cyclic garbage collector while a command imports its modules and
+    reads its input, until it calls the function this yields.
+
+    Imports make long-lived objects only (modules, functions, classes), yet each
+    700 of them set off a collection over ever more objects: some 15 passes, about
+    0.05-0.1 s of ``floored optimize``'s imports of scipy, for no garbage. floored's own
+    imports only: a plugin's import may be anything, and runs with the collector on.
+    Once started, what was made is frozen out of later passes (:func:`gc.freeze`, as
+    after a server's start-up), and the collector runs as usual; at the end of the
+    command it is as it was before (unfrozen, on or off)."""
+    enabled, frozen = gc.isenabled(), gc.get_freeze_count() > 0
+    gc.disable()
+    done = False
+
+    def started() -> None:
+        nonlocal done
+        if not done:
+            done = True
+            if not frozen:
+                gc.freeze()
+            if enabled:
+                gc.enable()
+
+    try:
+        yield started
+    finally:
+        started()
+        if not frozen:
+            gc.unfreeze()
 
 
 def cmd_plugins(args: argparse.Namespace) -> int:
@@ -406,7 +491,7 @@ def build_parser() -> argparse.ArgumentParser:
         default=True,
         help="run each cue in a child process of its own, so that os._exit, a crash or a "
         "hang in a plugin ends only that cue (default: on where the system can fork; "
-        "about 0.1 s on the bundled lab)",
+        "about 0.03-0.05 s a cue)",
     )
 
     p = sub.add_parser(
@@ -449,13 +534,11 @@ def build_parser() -> argparse.ArgumentParser:
         ),
     )
     p.add_argument("doc", metavar="DOC")
-    p.add_argument(
-        "--to", required=True, choices=("dxf", "png", "geojson", "gpkg", "svg", "imdf", "osm")
-    )
+    p.add_argument("--to", required=True, choices=EXPORT_FORMATS)
     p.add_argument("-o", "--output", required=True, metavar="FILE")
     p.add_argument(
         "--style",
-        choices=("plan", "occupancy"),
+        choices=ALL_STYLES,
         default="plan",
         help="png: a presentation plan or a robot occupancy map (default plan)",
     )
@@ -531,8 +614,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--to",
         metavar="F,G",
-        help="also export each floor: geojson, dxf, png, svg, imdf, osm (comma-separated; "
-        "imdf and osm need the floor's georef)",
+        help=f"also export each floor: {', '.join(EXPORT_FORMATS)} (comma-separated; "
+        f"{' and '.join(GEOREF_REQUIRED)} need the floor's georef)",
     )
     engine = p.add_mutually_exclusive_group()
     engine.add_argument(
@@ -656,6 +739,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         args = parser.parse_args(argv)
         if args.command is None:  # plain `floored`: the editor on the bundled sample
             return cmd_gui(argparse.Namespace(doc=None, plugins=None))
+        defer_unused_imports()
         from floored.io.atomic import sigterm_cleanup
         from floored.io.limits import using_limits
 

@@ -295,12 +295,31 @@ def test_the_rest_of_floored_never_imports_dask():
     subprocess.run([sys.executable, "-c", code], check=True)
 
 
-def test_batch_takes_every_format_of_floored_export():
-    """The batch's --to is the export's --to (the editor's dialog has its own test)."""
-    from floored.batch import EXPORT_FORMATS, parse_formats
+def _export_choices() -> list[str]:
+    """What ``floored export --to`` offers, read from the command line's own parser."""
     from floored.cli import build_parser
 
     sub = next(a for a in build_parser()._actions if a.dest == "command")
     export_to = next(a for a in sub.choices["export"]._actions if a.dest == "to")
-    assert set(EXPORT_FORMATS) == set(export_to.choices)
-    assert parse_formats("gpkg,dxf") == ("gpkg", "dxf")
+    return list(export_to.choices)
+
+
+def test_batch_takes_and_writes_every_format_of_floored_export(tmp_path: Path):
+    """Every format the export command offers, the batch's --to takes and its export step
+    writes as a file its suffix names (the editor's dialog has its own test). Both lists
+    come from floored.formats, so this checks what each does with it: a format one of
+    them offered but could not write fails here."""
+    from floored.batch import _export, parse_formats
+    from floored.io.native import load_document
+
+    choices = _export_choices()
+    assert len(choices) >= 7 and {"geojson", "gpkg", "imdf"} <= set(choices)
+    assert parse_formats(",".join(choices)) == tuple(choices)
+    doc = load_document(Path(__file__).resolve().parents[1] / "resources" / "lab.floored.json")
+    doc.georef = {"origin_lon": 13.405, "origin_lat": 52.52, "rotation_deg": 30.0}  # imdf, osm
+    for fmt in choices:
+        out = tmp_path / f"lab.{fmt}"
+        _export(doc, fmt, str(out))
+        assert out.stat().st_size > 0, fmt
+    with pytest.raises(Exception, match="unknown format 'bmp'"):
+        parse_formats("geojson,bmp")

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import dataclasses
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -143,6 +145,36 @@ def test_a_cut_off_part_names_every_hallway_in_it():
     (problem,) = codes(checks, "hallway-disconnected")
     assert problem.objects == ("H2", "H3")
     assert problem.message.startswith("Hallways H2 and H3 (")
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_components_are_scipys_connected_components(seed):
+    """The checks' own connected components, numbered as scipy numbers them, on random
+    graphs: chains (many rounds of propagation), self-loops, isolated nodes, no edges."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    from floored.checks import components
+
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(1, 300))
+    m = int(rng.integers(0, 2 * n))
+    i, j = rng.integers(0, n, m), rng.integers(0, n, m)
+    if seed % 2:  # a long chain through a random order of the nodes, plus the rest
+        order = rng.permutation(n)
+        i, j = np.concatenate([i, order[:-1]]), np.concatenate([j, order[1:]])
+    i, j = np.concatenate([i, np.arange(n)]), np.concatenate([j, np.arange(n)])  # as STRtree
+    expected = connected_components(coo_matrix((np.ones(len(i)), (i, j)), shape=(n, n)))
+    count, label = components(n, i, j)
+    assert count == expected[0]
+    assert label.tolist() == expected[1].tolist()
+    none = np.array([], dtype=int)
+    assert components(4, none, none)[1].tolist() == [0, 1, 2, 3]
+
+
+def test_importing_the_checks_imports_no_scipy():
+    code = "import sys, floored.checks; assert not [m for m in sys.modules if 'scipy' in m]"
+    assert subprocess.run([sys.executable, "-c", code]).returncode == 0
 
 
 def test_no_hallways_is_zero_parts():

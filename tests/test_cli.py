@@ -214,3 +214,82 @@ def test_limit_options_are_in_every_command_that_reads_a_document(capsys):
             main([command, "--help"])
         out = capsys.readouterr().out
         assert "--max-extent" in out and "--max-samples" in out and "--max-trace-points" in out
+
+
+def test_the_format_list_is_light_and_the_parser_loads_no_exporter():
+    """``floored.formats`` imports nothing, and building the parser (whose ``--to`` is
+    that list) and checking a batch's ``--to`` load none of the exporters."""
+    code = (
+        "import sys, floored\n"
+        "before = set(sys.modules)\n"
+        "import floored.formats\n"
+        "assert set(sys.modules) - before == {'floored.formats'}, set(sys.modules) - before\n"
+        "import floored.cli, floored.batch\n"
+        "floored.cli.build_parser()\n"
+        "floored.batch.parse_formats('dxf,geojson')\n"
+        "heavy = [m for m in sys.modules if m.startswith(('floored.export', 'ezdxf'))]\n"
+        "assert not heavy, heavy\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+
+
+def test_optimize_holds_the_collector_for_its_imports_only_and_leaves_it_as_it_was(
+    tmp_path, monkeypatch, capsys
+):
+    """floored's imports and the load run without collections; the pipeline (plugins'
+    imports, cues, fixes) with the collector on and the start-up's objects frozen; and
+    after the command the collector is on and unfrozen again, even when it fails."""
+    import gc
+
+    import floored.pipeline
+
+    seen = {}
+
+    def optimize(doc, registry, **kwargs):
+        seen["during"] = (gc.isenabled(), gc.get_freeze_count() > 0)
+        raise RuntimeError("stop here")
+
+    monkeypatch.setattr(floored.pipeline, "optimize", optimize)
+    lab = Path(__file__).resolve().parents[1] / "resources" / "lab.floored.json"
+    assert gc.isenabled() and gc.get_freeze_count() == 0
+    assert main(["optimize", str(lab), "-o", str(tmp_path / "out.json")]) == 1
+    assert "stop here" in capsys.readouterr().err
+    assert seen["during"] == (True, True)
+    assert gc.isenabled() and gc.get_freeze_count() == 0
+
+    from floored.cli import _startup_without_collector
+
+    with _startup_without_collector() as started:
+        assert not gc.isenabled()
+        started()
+        assert gc.isenabled() and gc.get_freeze_count() > 0
+    assert gc.isenabled() and gc.get_freeze_count() == 0
+    gc.disable()
+    try:
+        with _startup_without_collector() as started:
+            started()
+            assert not gc.isenabled()  # off before: off throughout
+    finally:
+        gc.enable()
+
+
+def test_optimize_never_executes_the_numpy_modules_it_defers_and_they_still_work(tmp_path):
+    """scipy's import reads every attribute of numpy; numpy.f2py and numpy.testing (with
+    charset_normalizer and unittest) stay unexecuted through a whole optimize, and run
+    the moment something uses them."""
+    lab = Path(__file__).resolve().parents[1] / "resources" / "lab.floored.json"
+    code = (
+        "import io, contextlib, sys, floored.cli\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        f"    assert floored.cli.main(['optimize', {str(lab)!r}, '-o', {str(tmp_path / 'o.json')!r}]) == 0\n"
+        "assert 'scipy.optimize' in sys.modules\n"
+        "lazy = {n: type(sys.modules[n]).__name__ for n in floored.cli.DEFERRED_MODULES}\n"
+        "assert set(lazy.values()) == {'_LazyModule'}, lazy\n"
+        "assert not {'charset_normalizer', 'unittest'} & set(sys.modules)\n"
+        "import numpy, numpy.testing\n"
+        "numpy.testing.assert_allclose(1.0, 1.0)\n"
+        "assert numpy.f2py.get_include() and 'unittest' in sys.modules\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr

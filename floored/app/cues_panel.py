@@ -111,6 +111,8 @@ class CuesPanel(QWidget):
         self.progress.setTextVisible(False)
         self.progress.setFixedHeight(8)
         layout.addWidget(self.progress)
+        self._not_loaded: list[CueRecord] = []
+        """Cues of the last request whose code failed to import (kept in the status)."""
         self.status = QLabel("Ready")
         self.status.setWordWrap(True)
         self.status.setSizePolicy(QSizePolicy.Policy.Preferred, QSizePolicy.Policy.Minimum)
@@ -125,9 +127,12 @@ class CuesPanel(QWidget):
         """Run these pages' cues (importing each on its first run); a cue that fails to
         import is reported on its page and left out."""
         jobs = [job for job in (page.job() for page in pages) if job is not None]
-        failed = [page.record for page in pages if not page.record.loaded]
-        if failed:
-            self.status.setText("; ".join(f"{r.name}: {r.error}" for r in failed))
+        self._not_loaded = [page.record for page in pages if not page.record.loaded]
+        for record in self._not_loaded:
+            index = self.toolbox.indexOf(self.pages[record.id])
+            self.toolbox.setItemText(index, f"{record.name} — error")
+        if self._not_loaded:
+            self.status.setText("; ".join(_load_failures(self._not_loaded)))
             self.status.setStyleSheet("color: #b3261e")
         if jobs:
             self.request(jobs)
@@ -149,6 +154,7 @@ class CuesPanel(QWidget):
 
     def reset(self) -> None:
         """Forget what the runs on the previous document did."""
+        self._not_loaded = []
         for page in self.pages.values():
             page.result.setText("Not run yet")
             page.result.setStyleSheet("color: #666")
@@ -177,11 +183,12 @@ class CuesPanel(QWidget):
     def finish(self, runs: list[CueRun]) -> None:
         self.set_running(False)
         self.progress.setValue(1000)
-        errors = [r for r in runs if r.error]
+        errors = [f"{r.name}: {r.error}" for r in runs if r.error]
+        errors += _load_failures(self._not_loaded)  # not among the runs: say so still
         canceled = any(r.canceled for r in runs)
         total = sum(len(r.proposals) for r in runs)
         if errors:
-            self.status.setText("; ".join(f"{r.name}: {r.error}" for r in errors))
+            self.status.setText("; ".join(errors))
             self.status.setStyleSheet("color: #b3261e")
         else:
             self.status.setStyleSheet("")
@@ -190,6 +197,11 @@ class CuesPanel(QWidget):
                 + f"{total} proposal{'s' * (total != 1)} from {len(runs)} "
                 f"cue{'s' * (len(runs) != 1)}"
             )
+
+
+def _load_failures(records: list[CueRecord]) -> list[str]:
+    """One phrase per cue whose code failed to import, with its recorded error."""
+    return [f"{r.name}: failed to load: {r.error}" for r in records]
 
 
 def _describe(run: CueRun) -> tuple[str, str]:

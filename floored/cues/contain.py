@@ -18,7 +18,7 @@ spins in pure Python holding the interpreter lock (it is abandoned but slows the
 of the run), nor output written to file descriptor 1 directly or from threads the
 plugin starts itself. For those there is :func:`isolated` below: ``floored optimize``
 runs each cue's whole step (its run, then accepting its proposals, each still contained
-by a thread with its time limit) in a forked child, about 0.03-0.08 s a cue. The editor
+by a thread with its time limit) in a forked child, about 0.03-0.05 s a cue. The editor
 keeps threads: its proposals' fixes are closures a person applies later, which cannot
 cross a process boundary; a hung cue there is abandoned on Cancel.
 
@@ -38,6 +38,7 @@ from __future__ import annotations
 import contextlib
 import copy
 import dataclasses
+import gc
 import math
 import os
 import pickle
@@ -250,13 +251,13 @@ def isolated(call: Callable[[], T], timeout: float | None, what: str = "plugin")
             stream.flush()
     read_fd, write_fd = os.pipe()
     with tempfile.TemporaryFile() as output:
-        pid = os.fork()
+        pid = _fork()
         if pid == 0:  # the child: never returns
             os.close(read_fd)
             _child(call, write_fd, output.fileno())
         os.close(write_fd)
         try:
-            data, status, timed_out = _collect(pid, read_fd, timeout)
+            data, timed_out = _collect(pid, read_fd, timeout)
         except BaseException:  # Ctrl-C while waiting: the child goes too
             _kill(pid)
             raise
@@ -274,11 +275,41 @@ def isolated(call: Callable[[], T], timeout: float | None, what: str = "plugin")
         kind, value, error = pickle.loads(data) if data else (None, None, "")
     except Exception as exc:  # noqa: BLE001 - a child that died mid-write
         kind, value, error = None, None, f"sent back a result that does not unpickle: {exc}"
-    if kind == "ok":
+    if kind in ("ok", "error"):  # all sent: the child is ending; reap it meanwhile
+        _reap_later(pid)
+        if kind == "error":
+            return Outcome(error=error, output=text)
         return Outcome(value=value, output=text)
-    if kind == "error":
-        return Outcome(error=error, output=text)
+    _, status = os.waitpid(pid, 0)  # it died without sending all: how?
     return Outcome(error=error or _death(status, what), output=text)
+
+
+def _fork() -> int:
+    """``os.fork()`` with the parent's objects frozen out of the garbage collector for
+    the child (:func:`gc.freeze`, as CPython's docs advise before a fork): the child's
+    collections then never walk, and so never write to (and copy), the pages of the
+    parent's many long-lived objects. The parent's collector is as it was after. When
+    the parent froze objects itself (``floored optimize`` freezes its start-up's), that
+    freeze is the child's too, and nothing more is frozen."""
+    if gc.get_freeze_count() > 0:
+        return os.fork()
+    gc.freeze()
+    pid = os.fork()
+    if pid != 0:
+        gc.unfreeze()
+    return pid
+
+
+def _reap_later(pid: int) -> None:
+    """Wait for the child ``pid`` (so it leaves no zombie) in a daemon thread: its result
+    is in, and the kernel's freeing of its memory, some 5-20 ms for a child of a process
+    that loaded scipy, need not hold up the next cue."""
+    threading.Thread(target=_reap, args=(pid,), name=f"floored reap {pid}", daemon=True).start()
+
+
+def _reap(pid: int) -> None:
+    with contextlib.suppress(ChildProcessError):
+        os.waitpid(pid, 0)
 
 
 def _child(call: Callable[[], Any], write_fd: int, output_fd: int) -> None:
@@ -306,34 +337,34 @@ def _child(call: Callable[[], Any], write_fd: int, output_fd: int) -> None:
             blob = pickle.dumps(payload, protocol=pickle.HIGHEST_PROTOCOL)
         except Exception as exc:  # noqa: BLE001 - an unpicklable result
             blob = pickle.dumps(("error", None, f"returned what cannot be sent back: {exc}"))
+        for stream in (sys.stdout, sys.stderr):  # the output file is whole before the
+            with contextlib.suppress(Exception):  # parent reads it, at the end of the pipe
+                stream.flush()
         view = memoryview(blob)
         while view:
             view = view[os.write(write_fd, view) :]
-        for stream in (sys.stdout, sys.stderr):
-            with contextlib.suppress(Exception):
-                stream.flush()
+        os.close(write_fd)  # the end of the result now, not once the kernel freed our memory
     finally:
         os._exit(0)
 
 
-def _collect(pid: int, fd: int, timeout: float | None) -> tuple[bytes, int, bool]:
-    """Read the child's result until it closes the pipe, then reap it: (bytes, wait
-    status, timed out). Past ``timeout`` the child is killed."""
+def _collect(pid: int, fd: int, timeout: float | None) -> tuple[bytes, bool]:
+    """Read the child's result until it closes the pipe (having sent it all, or at its
+    end): (bytes, timed out). Past ``timeout`` the child is killed (and reaped)."""
     deadline = None if timeout is None else time.monotonic() + timeout
     chunks: list[bytes] = []
     while True:
         left = None if deadline is None else deadline - time.monotonic()
         if left is not None and left <= 0:
             _kill(pid)
-            return b"", 0, True
+            return b"", True
         ready, _, _ = select.select([fd], [], [], left)
         if ready:
             chunk = os.read(fd, 1 << 20)
             if not chunk:
                 break
             chunks.append(chunk)
-    _, status = os.waitpid(pid, 0)
-    return b"".join(chunks), status, False
+    return b"".join(chunks), False
 
 
 def _kill(pid: int) -> None:

@@ -18,6 +18,7 @@ import os
 from collections.abc import Callable
 from pathlib import Path
 
+from floored import formats
 from floored.errors import InputError, OutputError
 from floored.export import verify
 from floored.export.drawing import CadOptions, Scene, build_scene, render
@@ -26,15 +27,10 @@ from floored.export.sheet import parse_scale
 from floored.export.walls import check_thickness
 from floored.model import Document
 
-FORMATS = ("dxf", "png", "svg", "gpkg", "imdf", "osm")
-STYLES = {
-    "dxf": ("plan",),
-    "png": ("plan", "occupancy"),
-    "svg": ("plan",),
-    "gpkg": ("plan",),
-    "imdf": ("plan",),
-    "osm": ("plan",),
-}
+FORMATS: tuple[str, ...] = formats.DOCUMENT_EXPORTS
+"""The formats :func:`export_document` writes: every one of :mod:`floored.formats`
+but GeoJSON (:func:`floored.io.geojson.export_geojson`)."""
+STYLES: dict[str, tuple[str, ...]] = {fmt: formats.STYLES[fmt] for fmt in FORMATS}
 """The styles each format can be drawn in."""
 
 __all__ = ["FORMATS", "STYLES", "export_document"]

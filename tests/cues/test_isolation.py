@@ -69,3 +69,20 @@ def test_a_cue_that_kills_or_crashes_its_process_is_reported_and_optimize_goes_o
     assert dumps_document(load_document(clean)).replace(b" ", b"") == dumps_document(saved).replace(
         b" ", b""
     )
+
+
+def test_an_isolated_child_is_reaped_and_the_collector_is_left_as_it_was():
+    """The result is taken as soon as it is all sent and the child reaped meanwhile (no
+    zombie left); the child runs with the parent's objects frozen out of its garbage
+    collector, the parent's collector untouched."""
+    import gc
+    import time
+
+    assert gc.get_freeze_count() == 0
+    outcome = isolated(lambda: (os.getpid(), gc.get_freeze_count()), 10)
+    pid, frozen_in_child = outcome.value
+    assert frozen_in_child > 0 and gc.get_freeze_count() == 0
+    deadline = time.monotonic() + 10
+    while Path(f"/proc/{pid}").exists() and time.monotonic() < deadline:  # a zombie has one
+        time.sleep(0.01)
+    assert not Path(f"/proc/{pid}").exists(), "the child was not reaped"
