@@ -10,12 +10,14 @@ LINT_DIRS = $(wildcard floored tests bench plugins)
 
 install: $(STAMP)
 
-$(STAMP): pyproject.toml scripts/system-packages.txt plugins/floored-diagonals/pyproject.toml
+$(STAMP): pyproject.toml scripts/system-packages.txt plugins/floored-diagonals/pyproject.toml \
+		plugins/floored-room-rows/pyproject.toml
 	bash scripts/setup-system.sh
 	test -x $(VENV)/bin/python || $(PY) -m venv $(VENV)
 	$(VENV)/bin/python -m pip install -q --upgrade pip
 	$(VENV)/bin/pip install -q -e '.[test]'
 	$(VENV)/bin/pip install -q -e plugins/floored-diagonals
+	$(VENV)/bin/pip install -q -e plugins/floored-room-rows
 	touch $@
 
 test: $(STAMP)
@@ -23,6 +25,7 @@ test: $(STAMP)
 	$(VENV)/bin/lint-imports
 	QT_QPA_PLATFORM=offscreen $(VENV)/bin/python -m pytest
 	QT_QPA_PLATFORM=offscreen $(VENV)/bin/python -m pytest plugins/floored-diagonals/tests
+	QT_QPA_PLATFORM=offscreen $(VENV)/bin/python -m pytest plugins/floored-room-rows/tests
 
 demo: $(STAMP)
 	mkdir -p out

@@ -75,3 +75,45 @@ def room_walk(
     t = np.arange(0, s[-1], step)
     pts = np.column_stack([np.interp(t, s, closed[:, 0]), np.interp(t, s, closed[:, 1])])
     return pts + rng.normal(0, noise, pts.shape)
+
+
+def row_floor(
+    rooms: list[tuple[float, float, float]],
+    *,
+    side: int = 1,
+    length: float = 50.0,
+    seed: int = 0,
+) -> dict[str, Any]:
+    """A 2.5 m corridor along y = 0 from x = 0 to ``length`` (walked down its middle,
+    posters on both walls every 6 m) and rooms on its ``side`` (+1 north, -1 south),
+    each ``(x0, x1, depth)``: the room from x0 to x1 whose walk follows its outline
+    ``depth`` metres behind the corridor's wall, starting at its door in the middle of
+    its wall. All of one true depth a row would have; the walks' depths are its
+    evidence. The truth holds each room at its walked depth."""
+    from adjust_floors import walked_floor
+
+    data = walked_floor([((0.0, 0.0), (length, 0.0))], seed=seed)
+    rng = np.random.default_rng(seed + 7)
+    wall = side * 1.25
+    truth_rooms = []
+    for k, (x0, x1, depth) in enumerate(rooms, start=1):
+        door = 0.5 * (x0 + x1)
+        lid, rid = f"D{k}", f"R{k}"
+        data["landmarks"].append(
+            {
+                "id": lid,
+                "kind": "door",
+                "room": rid,
+                "samples": _cloud(rng, door, wall, 0.0, 60, 0.1, 1.0, 1.0),
+            }
+        )
+        back = wall + side * depth
+        ring = np.array([[door, wall], [x1, wall], [x1, back], [x0, back], [x0, wall]])
+        walk = room_walk(ring, seed=seed + k)
+        data["traces"].append(
+            {"id": f"TR{k}", "kind": "room", "room": rid, "door": lid, "points": walk.tolist()}
+        )
+        data["truth"]["landmarks"].append({"id": lid, "x": door, "y": wall, "phi": 0.0})
+        truth_rooms.append({"id": rid, "polygon": ring[[4, 1, 2, 3]].tolist(), "door": lid})
+    data["truth"]["rooms"] = truth_rooms
+    return data

@@ -72,13 +72,35 @@ class RoomShape:
     kind: str = field(default="room", init=False)
 
 
-Constraint = HallwayStraight | WallLine | Angle | RoomShape
+@dataclass(frozen=True)
+class RoomRow:
+    """Rooms whose doors open, one after the other, onto one side of a straight hallway
+    share a back wall: each is placed between the hallway's wall on ``side`` (+1 left,
+    -1 right of hallway ``segment``'s solved direction) and a common back wall ``depth``
+    metres behind it; with ``width``, the rooms also share one module width, tiled along
+    the hallway. Placed on the solved plan (:mod:`floored.adjust.room_rows`), it does
+    not enter the solve."""
+
+    key: str
+    rooms: tuple[str, ...]
+    segment: str
+    side: int
+    depth: float
+    width: float | None = None
+    kind: str = field(default="room_row", init=False)
+
+
+Constraint = HallwayStraight | WallLine | Angle | RoomShape | RoomRow
+
+PLACED_ON_PLAN = (RoomShape, RoomRow)
+"""The constraints placed on the solved plan, which do not enter the solve."""
 
 _KINDS: dict[str, type] = {
     "hallway": HallwayStraight,
     "wall": WallLine,
     "angle": Angle,
     "room": RoomShape,
+    "room_row": RoomRow,
 }
 
 
@@ -101,6 +123,8 @@ def from_json(data: dict[str, Any]) -> Constraint:
         fields["door_point"] = tuple(fields["door_point"])
         if fields.get("center") is not None:
             fields["center"] = tuple(fields["center"])
+    if cls is RoomRow:
+        fields["rooms"] = tuple(fields.get("rooms", ()))
     if cls is Angle and "point" in fields:
         fields["point"] = tuple(fields["point"])
     try:

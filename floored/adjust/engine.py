@@ -12,7 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from floored.adjust.anchor import anchored
-from floored.adjust.constraints import Constraint, RoomShape, from_json, to_json
+from floored.adjust.constraints import PLACED_ON_PLAN, Constraint, from_json, to_json
 from floored.adjust.network import HallwayNetwork, build_network
 from floored.adjust.plan import build_plan, landmark_evidence
 from floored.adjust.solver import Solution, solve
@@ -97,9 +97,9 @@ needs no new solve."""
 
 
 def _solution(doc: Document, net: HallwayNetwork, constraints: list[Constraint]) -> Solution:
-    """The solve for the constraints that enter it (room shapes do not: they are placed
-    on the solved plan), remembered for the same network and set."""
-    key = (id(net), frozenset(c for c in constraints if not isinstance(c, RoomShape)))
+    """The solve for the constraints that enter it (room shapes and rows do not: they
+    are placed on the solved plan), remembered for the same network and set."""
+    key = (id(net), frozenset(c for c in constraints if not isinstance(c, PLACED_ON_PLAN)))
     cache: dict = doc.__dict__.setdefault("_solutions", {})
     if key not in cache:
         if len(cache) >= SOLUTIONS_KEPT:

@@ -26,7 +26,13 @@ API_VERSION = 2
 SUPPORTED_API_VERSIONS = (1, 2)
 """Cue API versions this floored loads: 2 natively, 1 through :mod:`floored.cues.v1`."""
 
-KIND_OF_CONSTRAINT = {"hallway": "hallway", "wall": "wall", "angle": "corner", "room": "room"}
+KIND_OF_CONSTRAINT = {
+    "hallway": "hallway",
+    "wall": "wall",
+    "angle": "corner",
+    "room": "room",
+    "room_row": "room",
+}
 """The proposal kind :meth:`Cue.propose` gives each kind of solver constraint."""
 
 

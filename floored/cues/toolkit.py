@@ -17,12 +17,15 @@ What is here:
 - hallway and wall look-ups: :func:`hallway`, :func:`hallway_length`,
   :func:`assign_landmarks`, :func:`hallway_evidence`, :func:`free_walls`,
   :func:`best_position`;
-- lengths, angles and transforms: :class:`Line`, :func:`angle_between_deg`,
+- lengths, angles and transforms: :class:`Line`, :class:`Strip` (a straight strip: an
+  axis with an extent along it, as hallway segments and walls are), :func:`angle_between_deg`,
   :func:`angle_diff_pi`, :func:`direction`, :func:`rotate`;
 - shapes: :func:`fit_room_shape`;
 - the solver's constraint types: :class:`HallwayStraight`, :class:`WallLine`,
-  :class:`Angle`, :class:`RoomShape` (build them with ``key=PENDING``: :meth:`Cue.propose`
-  sets the proposal's key), and :class:`ConstraintCommand`;
+  :class:`Angle`, :class:`RoomShape`, :class:`RoomRow` (a common back wall, and
+  perhaps a module width, for rooms along one side of a hallway; build them with
+  ``key=PENDING``: :meth:`Cue.propose` sets the proposal's key), and
+  :class:`ConstraintCommand`;
 - finding and recording corners: :func:`junctions_near`, :func:`corner_confidence`,
   :func:`turn_to`, :func:`propose_corner` (accepting one records the corner in the
   plan once both hallways are straight).
@@ -48,7 +51,14 @@ if TYPE_CHECKING:  # the lazy names below, for type checkers and editors
         free_walls,
         hallway_evidence,
     )
-    from floored.adjust.constraints import Angle, Constraint, HallwayStraight, RoomShape, WallLine  # noqa: F401  # noqa: F401
+    from floored.adjust.constraints import (  # noqa: F401
+        Angle,
+        Constraint,
+        HallwayStraight,
+        RoomRow,
+        RoomShape,
+        WallLine,
+    )
     from floored.adjust.engine import ConstraintCommand, accepted_keys_of, network_of  # noqa: F401
     from floored.adjust.network import HallwayNetwork, Junction, Segment
     from floored.cues.api import Cue, Proposal
@@ -56,6 +66,7 @@ if TYPE_CHECKING:  # the lazy names below, for type checkers and editors
     from floored.model import Document
     from floored.structure.lines import Line, angle_diff_pi, direction  # noqa: F401
     from floored.structure.shapes import ShapeFit, fit_room_shape  # noqa: F401
+    from floored.structure.strip import Strip  # noqa: F401
 
 TOOLKIT_VERSION = 2
 """The cue API version this toolkit belongs to."""
@@ -67,6 +78,7 @@ _LAZY = {
     "Angle": "floored.adjust.constraints",
     "Constraint": "floored.adjust.constraints",
     "HallwayStraight": "floored.adjust.constraints",
+    "RoomRow": "floored.adjust.constraints",
     "RoomShape": "floored.adjust.constraints",
     "WallLine": "floored.adjust.constraints",
     "ConstraintCommand": "floored.adjust.engine",
@@ -83,6 +95,7 @@ _LAZY = {
     "current_map": "floored.mapping.uncorrected",
     "room_walks": "floored.mapping.uncorrected",
     "Line": "floored.structure.lines",
+    "Strip": "floored.structure.strip",
     "angle_diff_pi": "floored.structure.lines",
     "direction": "floored.structure.lines",
     "ShapeFit": "floored.structure.shapes",
@@ -116,11 +129,10 @@ def angle_between_deg(phi_a: float, phi_b: float) -> float:
 
 def rotate(xy: Any, angle_deg: float, origin: tuple[float, float] = (0.0, 0.0)) -> np.ndarray:
     """Points ``xy`` (shape (2,) or (N, 2)) turned by ``angle_deg`` counter-clockwise
-    about ``origin``."""
-    a = math.radians(angle_deg)
-    r = np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
-    o = np.asarray(origin, dtype=float)
-    return (np.asarray(xy, dtype=float) - o) @ r.T + o
+    about ``origin`` (the plan's one turn, :func:`floored.model.turn_points`)."""
+    from floored.model import turn_points
+
+    return turn_points(xy, math.radians(angle_deg), origin)
 
 
 # -- hallway and wall look-ups

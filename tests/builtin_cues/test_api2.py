@@ -28,13 +28,15 @@ def test_each_builtin_cue_declares_frozen_typed_options(cue):
 
 def test_the_readme_option_tables_are_generated_from_the_dataclasses():
     """`python -m floored.cues.manifest --dist floored --dist floored-diagonals
-    --readme README.md` writes them."""
+    --dist floored-room-rows --readme README.md` writes them."""
     text = (ROOT / "README.md").read_text(encoding="utf-8")
     from floored_diagonals.cue import DiagonalCorners
+    from floored_room_rows.cue import RoomRows
 
     from floored.cues.options import markdown_table
 
-    tables = {c.id: markdown_table(c.option_specs()) for c in (*CUES, DiagonalCorners)}
+    plugins = (DiagonalCorners, RoomRows)
+    tables = {c.id: markdown_table(c.option_specs()) for c in (*CUES, *plugins)}
     for cue_id in tables:
         assert f"<!-- options: {cue_id} -->" in text, cue_id
     assert mf.readme_tables(text, tables) == text
