@@ -1,9 +1,9 @@
 """Accuracy on the simulated floors, beside the paper's Tables I and II.
 
-Run: ``python bench/accuracy.py [--seeds 5] [--particles 500]`` (``make bench``). For each
-building and seed it simulates a crowdsourced input, evaluates the uncorrected map, runs
-the structure cues (``floored optimize``'s pipeline, every loaded cue at its defaults)
-and evaluates the result. It prints markdown tables: the mean over seeds with the paper's
+Run: ``python bench/accuracy.py [--seeds 5] [--particles 500] [--cues A,B]`` (``make
+bench``). For each building and seed it simulates a crowdsourced input, evaluates the
+uncorrected map, runs the structure cues (``floored optimize``'s pipeline, every loaded
+cue at its defaults, or only those ``--cues`` names) and evaluates the result. It prints markdown tables: the mean over seeds with the paper's
 figures, then every seed, and the seeds where the optimised map is worse than its input.
 """
 
@@ -59,14 +59,19 @@ class Run:
 
 
 def one_run(
-    building: str, seed: int, particles: int, registry: Registry, params: dict[str, dict[str, str]]
+    building: str,
+    seed: int,
+    particles: int,
+    registry: Registry,
+    params: dict[str, dict[str, str]],
+    cue_ids: list[str] | None = None,
 ) -> Run:
     doc = parse_document(simulate(BUILDINGS[building](), seed=seed, n_particles=particles))
     before = evaluate_map(build_uncorrected_map(doc), doc.truth)
     after, seconds = None, 0.0
     if registry.loaded():
         start = time.perf_counter()
-        optimize(doc, registry, params=params)
+        optimize(doc, registry, cue_ids=cue_ids, params=params)
         seconds = time.perf_counter() - start
         after = evaluate_map(doc.map, doc.truth)
     return Run(building, seed, before, after, seconds)
@@ -89,6 +94,22 @@ COLUMNS: list[tuple[str, Callable[[Evaluation], float], int]] = [
 ]
 HEADER = "| building | map | " + " | ".join(c[0] for c in COLUMNS) + " |"
 RULE = "|" + "---|" * (len(COLUMNS) + 2)
+
+
+def _worse(before: Evaluation, after: Evaluation) -> str:
+    """What got worse from the input to the optimised map, or "" if nothing did."""
+    out = []
+    if after.location_error_m.p90 > before.location_error_m.p90:
+        out.append(
+            f"location p90 {before.location_error_m.p90:.2f} -> {after.location_error_m.p90:.2f} m"
+        )
+    for name, a, b in (
+        ("hallway F", before.hallway.f_score, after.hallway.f_score),
+        ("map F", before.whole_map.f_score, after.whole_map.f_score),
+    ):
+        if b < a:
+            out.append(f"{name} {100 * a:.1f} -> {100 * b:.1f}%")
+    return ", ".join(out)
 
 
 def _row(ev: Evaluation) -> list[float]:
@@ -129,12 +150,17 @@ def main() -> None:
         metavar="CUE.PARAM=VALUE",
         help="a cue parameter, as for floored optimize (repeatable)",
     )
+    parser.add_argument(
+        "--cues", metavar="A,B", help="run only these cues (ids, comma-separated), as optimize"
+    )
     args = parser.parse_args()
     registry = Registry.discover()
-    cues = ", ".join(f"{r.id} {r.version}" for r in registry.loaded()) or "none"
+    cue_ids = [c.strip() for c in args.cues.split(",") if c.strip()] if args.cues else None
+    ran = [r for r in registry.loaded() if cue_ids is None or r.id in cue_ids]
+    cues = ", ".join(f"{r.id} {r.version}" for r in ran) or "none"
     params = _parse_sets(args.set)
     runs = [
-        one_run(b, s, args.particles, registry, params)
+        one_run(b, s, args.particles, registry, params, cue_ids)
         for b in args.buildings.split(",")
         for s in range(1, args.seeds + 1)
     ]
@@ -163,19 +189,17 @@ def main() -> None:
         print(f"| {r.building} | {r.seed} input | {_fmt(_row(r.input))} |")
         if r.optimized is not None:
             print(f"| {r.building} | {r.seed} optimized | {_fmt(_row(r.optimized))} |")
-            if (
-                r.optimized.whole_map.f_score < r.input.whole_map.f_score
-                or r.optimized.hallway.f_score < r.input.hallway.f_score
-                or r.optimized.location_error_m.p90 > r.input.location_error_m.p90
-            ):
-                worse.append(f"{r.building} seed {r.seed}")
+            why = _worse(r.input, r.optimized)
+            if why:
+                worse.append(f"{r.building} seed {r.seed} ({why})")
     if any(r.optimized is not None for r in runs):
         times = [r.seconds for r in runs]
         print(f"\noptimize time per floor: mean {np.mean(times):.2f} s, max {max(times):.2f} s")
         print(
-            "seeds where the optimised map is worse than its input (hallway F, map F or "
-            f"location p90): {', '.join(worse) or 'none'}"
+            f"\n{len(worse)} of {len(runs)} seeds where the optimised map is worse than its "
+            "input (hallway F, map F or location p90):"
         )
+        print("\n".join(f"- {w}" for w in worse) or "none")
 
 
 if __name__ == "__main__":

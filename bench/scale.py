@@ -1,17 +1,23 @@
 """How floored's costs grow with the floor: the bundled lab tiled into larger floors.
 
-Run: ``python bench/scale.py [--tiles 1,4,16,64,209] [--grid 20000x100]``. Each floor
-is k copies of the simulated lab (24 landmarks x 500 samples, 26 walks with their
-rooms), side by side, with their truth, so that every stage has realistic work:
-hallways, walls, corners, rooms, traces; 209 tiles is the 5,016 x 500 floor of issue
-12. ``--grid N x S`` adds the many-landmarks document: ``bench/optimize_speed.py``'s
-grid of straight hallways with N landmarks of S samples each (no rooms, no truth, so
-no evaluate). Each stage is one process (loading the document, ``floored optimize``,
-``floored evaluate``, and the DXF, GeoJSON, PNG plan, PNG occupancy and SVG exports),
-measured for wall time and peak resident memory (``wait4``'s ``ru_maxrss``). Prints a
+Run: ``python bench/scale.py [--tiles 1,4,16,64,209] [--grid 20000x100] [--repeat 2]``
+(``--tiles ''`` or ``--grid ''`` leaves either out, so that one size can be measured
+alone). Each floor is k copies of the simulated lab (24 landmarks x 500 samples, 26
+walks with their rooms), side by side, with their truth, so that every stage has
+realistic work: hallways, walls, corners, rooms, traces; 209 tiles is the 5,016 x 500
+floor of issue 12. ``--grid N x S`` adds the many-landmarks document:
+``bench/optimize_speed.py``'s grid of straight hallways with N landmarks of S samples
+each (no rooms), with a truth made here from the grid's own geometry (its hallways and
+the landmarks' places before the noise), so it is evaluated too. Each stage is one
+process (loading the document, ``floored optimize``, ``floored evaluate``, and the
+DXF, GeoJSON, PNG plan, PNG occupancy and SVG exports), measured for wall time and
+peak resident memory (``wait4``'s ``ru_maxrss``); ``--repeat N`` runs each stage N
+times and keeps the fastest (a shared machine only ever makes a run slower). Prints a
 markdown table (wall time, CPU time, peak memory) and, per stage, the log-log slope of
-CPU time against the number of landmarks (1 is linear, 2 quadratic), over all sizes and over the last step alone; a
-stage past ``--stage-timeout`` seconds, or failing, is shown as stopped.
+CPU time against the number of landmarks (1 is linear, 2 quadratic), over all sizes
+and over the last step alone; a stage past ``--stage-timeout`` seconds, or failing, is
+shown as stopped. Standard error has each run as it ends, with the machine's load
+average (1 minute) when it started.
 """
 
 from __future__ import annotations
@@ -80,6 +86,36 @@ def tiled(doc: dict, k: int) -> dict:
     return out
 
 
+def grid_truth(doc: dict, n_landmarks: int) -> dict:
+    """The truth of ``bench/optimize_speed.py``'s grid: its hallways (2.5 m wide, one
+    along every walk, over the grid's length) and each landmark's place before the
+    noise, laid out as ``grid_floor`` lays them out (the same spacing, step and order)."""
+    spacing, half, step = 20.0, 1.25, 4.0
+    per_hallway = 2 * int(spacing * 5 / step)
+    n_lines = max(2, int(np.ceil(n_landmarks / per_hallway / 2)))
+    length = spacing * n_lines
+    landmarks, hallways = [], []
+    for axis in (0, 1):
+        for k in range(n_lines):
+            c = k * spacing
+            lo, hi = -half, length - 2.0 + half  # the walk's first and last steps
+            ring = [[lo, c - half], [hi, c - half], [hi, c + half], [lo, c + half]]
+            if axis == 1:
+                ring = [[y, x] for x, y in ring]
+            hallways.append({"id": f"H{axis}-{k}", "polygon": ring})
+            for s_ in np.arange(step / 2, length, step):
+                for side in (-half, half):
+                    if len(landmarks) >= n_landmarks:
+                        break
+                    x, y = (s_, c + side) if axis == 0 else (c + side, s_)
+                    phi = 0.0 if axis == 0 else np.pi / 2
+                    landmarks.append(
+                        {"id": f"L{len(landmarks)}", "x": float(x), "y": float(y), "phi": phi}
+                    )
+    assert [lm["id"] for lm in landmarks] == [lm["id"] for lm in doc["landmarks"]]
+    return {"landmarks": landmarks, "hallways": hallways, "rooms": []}
+
+
 LOAD = "import sys; from floored.io.native import load_document; load_document(sys.argv[1])"
 """The load stage: parse and validate the document, nothing else."""
 
@@ -88,6 +124,8 @@ def run(args: list[str], timeout: float) -> tuple[float, float, float]:
     """Wall seconds, peak memory (MB) and CPU seconds (user + system) of one floored
     command in its own process (``args[0] == "-c"``: a Python snippet instead); NaN
     seconds when it was stopped at ``timeout`` or failed."""
+    what = "load" if args[0] == "-c" else " ".join(args[:1] + args[-2:])
+    print(f"    load average {os.getloadavg()[0]:.1f}: {what}", file=sys.stderr, flush=True)
     start = time.perf_counter()
     command = (
         [sys.executable, *args] if args[0] == "-c" else [sys.executable, "-m", "floored", *args]
@@ -109,6 +147,12 @@ def run(args: list[str], timeout: float) -> tuple[float, float, float]:
         print(f"floored {' '.join(args)} exited {code}", file=sys.stderr, flush=True)
         return float("nan"), usage.ru_maxrss / 1024.0, float("nan")
     return seconds, usage.ru_maxrss / 1024.0, usage.ru_utime + usage.ru_stime
+
+
+def best_of(args: list[str], timeout: float, repeat: int) -> tuple[float, float, float]:
+    """:func:`run` ``repeat`` times: the fastest run (by wall time; stopped runs last)."""
+    runs = [run(args, timeout) for _ in range(max(1, repeat))]
+    return min(runs, key=lambda r: r[0] if np.isfinite(r[0]) else np.inf)
 
 
 STAGES = (
@@ -133,26 +177,29 @@ EXPORTS = {
 SUFFIX = {"dxf": "dxf", "geojson": "geojson", "png": "png", "svg": "svg"}
 
 
-def measure(src: Path, tmp: str, tag: str, timeout: float, truth: bool) -> dict:
-    """Every stage on one document: {stage: (seconds, MB)}."""
+def measure(src: Path, tmp: str, tag: str, timeout: float, truth: bool, repeat: int = 1) -> dict:
+    """Every stage on one document: {stage: (seconds, MB, CPU seconds)}, the fastest of
+    ``repeat`` runs each."""
     limits = ["--max-extent", "100000"]
     opt = Path(tmp, f"{tag}-opt.floored.json")
     out: dict[str, tuple[float, float, float]] = {}
-    out["load"] = run(["-c", LOAD, str(src)], timeout)
+    out["load"] = best_of(["-c", LOAD, str(src)], timeout, repeat)
     print(f"  {tag}: load {out['load'][0]:.1f} s", file=sys.stderr, flush=True)
     # A cue time limit far beyond the stage's: the default 120 s stops the walls cue of
     # the 5,016-landmark floor on a loaded machine, and the plan is then left out.
     cue_time = ["--cue-timeout", str(timeout)]
-    out["optimize"] = run(["optimize", str(src), "-o", str(opt), *limits, *cue_time], timeout)
+    out["optimize"] = best_of(
+        ["optimize", str(src), "-o", str(opt), *limits, *cue_time], timeout, repeat
+    )
     print(f"  {tag}: optimize {out['optimize'][0]:.1f} s", file=sys.stderr, flush=True)
     if not opt.exists():  # optimise stopped: export and evaluate the input instead
         opt = src
     if truth:
-        out["evaluate"] = run(["evaluate", str(opt), *limits], timeout)
+        out["evaluate"] = best_of(["evaluate", str(opt), *limits], timeout, repeat)
     for stage, extra in EXPORTS.items():
         target = Path(tmp, f"{tag}-{stage.replace(' ', '-')}.{SUFFIX[extra[1]]}")
-        out[stage] = run(
-            ["export", str(opt), "-o", str(target), "--force", *limits, *extra], timeout
+        out[stage] = best_of(
+            ["export", str(opt), "-o", str(target), "--force", *limits, *extra], timeout, repeat
         )
     return out
 
@@ -188,6 +235,7 @@ def main() -> None:
         "--grid", default="20000x100", help="landmarks x samples of the grid ('' for none)"
     )
     parser.add_argument("--stage-timeout", type=float, default=1800.0, metavar="SECONDS")
+    parser.add_argument("--repeat", type=int, default=1, help="runs of each stage; the fastest")
     parser.add_argument("--keep", metavar="DIR", help="write the documents here and keep them")
     args = parser.parse_args()
     tile = json.loads((ROOT / "resources" / "lab.floored.json").read_text())
@@ -203,7 +251,8 @@ def main() -> None:
             src = Path(tmp, f"t{k}.floored.json")
             src.write_text(json.dumps(doc))
             del doc
-            for stage, value in measure(src, tmp, f"t{k}", args.stage_timeout, True).items():
+            stages = measure(src, tmp, f"t{k}", args.stage_timeout, True, args.repeat)
+            for stage, value in stages.items():
                 table[stage].append(value)
                 print(
                     f"  {k} tiles: {stage} {value[0]:.1f} s ({value[2]:.1f} s CPU), "
@@ -220,10 +269,11 @@ def main() -> None:
             n, samples = (int(v) for v in args.grid.split("x"))
             src = Path(tmp, "grid.floored.json")
             doc = grid_floor(n, samples)
+            doc["truth"] = grid_truth(doc, n)
             src.write_text(json.dumps(doc))
             n_real = len(doc["landmarks"])
             del doc
-            grid = measure(src, tmp, "grid", args.stage_timeout, False)
+            grid = measure(src, tmp, "grid", args.stage_timeout, True, args.repeat)
             print()
             _table([n_real], {k: [v] for k, v in grid.items()}, f"grid {n_real} x {samples}")
 

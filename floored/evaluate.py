@@ -174,7 +174,12 @@ def aligned_geometry(geom: BaseGeometry, align: dict[str, float]) -> BaseGeometr
     (seen on a simulated office: 4415 m2 of plan measured as 3745 m2)."""
     turned = affinity.rotate(geom, align["rotation_deg"], origin=(align["cx"], align["cy"]))
     shifted = affinity.translate(turned, align["dx"], align["dy"])
-    return shifted if shifted.is_valid else shapely.make_valid(shifted, method="structure")
+    if shifted.is_valid:
+        return shifted
+    try:
+        return shapely.make_valid(shifted, method="structure")
+    except shapely.errors.GEOSException:  # GEOS could not node it (seen on one plan)
+        return shifted.buffer(0)
 
 
 def _aligned_errors(floor_map: FloorMap, truth: Truth, moved) -> np.ndarray:  # noqa: ANN001

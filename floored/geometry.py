@@ -49,10 +49,18 @@ def room_polygon(r: Room) -> BaseGeometry:
     return ring_polygon(r.polygon)
 
 
+UNION_GRID_M = 1e-6
+"""Unions are computed on a micrometre grid (GEOS snap-rounding). Its floating overlay
+can drop a polygon whose edges nearly coincide with others': on the optimised lab,
+with room rows, the union of its rooms and hallways lost a whole 136 m² room (and
+the IMDF level built from it then left that room outside), while the gridded union
+keeps it. A micrometre is far below anything a floor plan measures."""
+
+
 def union(geoms: Iterable[BaseGeometry]) -> BaseGeometry:
-    """The union of geometries (an empty polygon for none)."""
+    """The union of geometries (an empty polygon for none), on ``UNION_GRID_M``."""
     items = [g for g in geoms if not g.is_empty]
-    return shapely.union_all(items) if items else Polygon()
+    return shapely.union_all(items, grid_size=UNION_GRID_M) if items else Polygon()
 
 
 def map_hallway_area(m: FloorMap) -> BaseGeometry:

@@ -13,11 +13,11 @@ and each wall's line voted from all its particle samples (paper IV-A-2).
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 
 import numpy as np
 import shapely
-from shapely.geometry import LineString
 
 from floored.adjust.network import HallwayNetwork, Segment
 from floored.model import Document
@@ -34,7 +34,26 @@ ALONG_SLACK_M = 3.0
 """How far beyond a segment's walked extent a landmark may still sit (walks turn back
 before a dead end's wall; a door may sit in the corner)."""
 MIN_WIDTH_M = 1.2
+"""The narrowest plausible hallway: a voted width below it is taken for a bad vote, and
+the hallway gets the floor's typical width instead (so does one of traces alone)."""
 MAX_WIDTH_M = 5.0
+"""The widest plausible hallway (the 5 m that ``ASSIGN_OFFSET_M`` allows for): a voted
+width above it is taken for a bad vote too."""
+LANDMARK_ACROSS_SD_M = 0.7
+"""How far one landmark's best estimate lies across its wall (standard deviation; the
+rough inputs' across error p90 is about 1.2 m). With ``WALL_BIAS_SD_M`` it says how sure
+a width voted from both walls is (:func:`width_sd`)."""
+WALL_BIAS_SD_M = 0.2
+"""... of which this much is shared by every landmark of one wall (the walks that saw
+them were placed off together), so more landmarks do not make a wall exact."""
+FLOOR_WIDTH_SD_M = 0.4
+"""How much the hallways of one floor differ in width from their median (standard
+deviation): a hallway's own vote is weighed against the floor's typical width with this
+(:func:`shrunk_width`)."""
+WIDTH_SD_WALL_M = 0.4
+"""... from one wall and the walked centreline (people walk off the middle)."""
+WIDTH_SD_TYPICAL_M = 0.5
+"""... taken from the floor's typical width (no walls, or a bad vote)."""
 
 
 @dataclass
@@ -54,7 +73,7 @@ class HallwayEvidence:
     segment: Segment
     walls: list[SideWall] = field(default_factory=list)
     width: float = 0.0
-    width_sd: float = 0.5
+    width_sd: float = WIDTH_SD_TYPICAL_M
     source: str = "traces"  # "walls", "wall+traces" or "traces"
 
 
@@ -70,9 +89,7 @@ def assign_landmarks(doc: Document, net: HallwayNetwork) -> dict[str, tuple[str,
         return out
     best = np.array([lm.samples.best()[:3] for lm in doc.landmarks])
     reach = [
-        LineString([s.point(s.s0 - ALONG_SLACK_M), s.point(s.s1 + ALONG_SLACK_M)]).buffer(
-            ASSIGN_OFFSET_M + 1e-6, cap_style="flat"
-        )
+        s.centreline(ALONG_SLACK_M).buffer(ASSIGN_OFFSET_M + 1e-6, cap_style="flat")
         for s in net.segments
     ]
     li, si = shapely.STRtree(reach).query(shapely.points(best[:, :2]), predicate="intersects")
@@ -126,14 +143,14 @@ def hallway_evidence(
                 ev.walls.append(SideWall(ids, v, s.id, side))
             d = [float(offsets(*v.line.point(0.0), s.phi)) for v in votes]
             width = abs(d[1] - d[0])
-            ev.width, ev.width_sd, ev.source = width, 0.1, "walls"
+            ev.width, ev.width_sd, ev.source = width, width_sd(ids for _, ids in present), "walls"
         elif present:
             side, ids = present[0]
             v = vote_line(*_samples(doc, ids), s.phi)
             ev.walls.append(SideWall(ids, v, s.id, side))
             # The walls' distance from the walked centreline is about half the width.
             half = abs(float(offsets(*v.line.point(0.0), s.phi)) - float(offsets(*s.centre, s.phi)))
-            ev.width, ev.width_sd, ev.source = 2 * half, 0.4, "wall+traces"
+            ev.width, ev.width_sd, ev.source = 2 * half, WIDTH_SD_WALL_M, "wall+traces"
         out.append(ev)
     voted = [e.width for e in out if e.source == "walls" and MIN_WIDTH_M <= e.width <= MAX_WIDTH_M]
     typical = (
@@ -141,8 +158,27 @@ def hallway_evidence(
     )
     for e in out:
         if e.source == "traces" or not (MIN_WIDTH_M <= e.width <= MAX_WIDTH_M):
-            e.width, e.width_sd = typical, 0.5
+            e.width, e.width_sd = typical, WIDTH_SD_TYPICAL_M
+        elif voted:  # the typical width of the floor's other votes, not of its walks
+            e.width, e.width_sd = shrunk_width(e.width, e.width_sd, typical)
     return out
+
+
+def width_sd(sides: Iterable[list[str]]) -> float:
+    """How sure a width voted from both walls is: each side's line is as sure as the
+    mean of its landmarks' across errors, and keeps its wall's shared bias. One landmark
+    a side gives about 1 m, a dozen about 0.4 m (it was 0.1 m whatever the support)."""
+    var = sum(LANDMARK_ACROSS_SD_M**2 / len(ids) + WALL_BIAS_SD_M**2 for ids in sides)
+    return float(np.sqrt(var))
+
+
+def shrunk_width(width: float, sd: float, typical: float) -> tuple[float, float]:
+    """A hallway's voted width weighed against the floor's typical one (precision
+    weighted, a hierarchical prior), and how sure the result is: a width voted from one
+    landmark a side moves most of the way to the typical width, one voted from many
+    stays near its vote."""
+    a, b = 1.0 / sd**2, 1.0 / FLOOR_WIDTH_SD_M**2
+    return width + b / (a + b) * (typical - width), float(np.sqrt(1.0 / (a + b)))
 
 
 def free_walls(

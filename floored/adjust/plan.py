@@ -11,7 +11,9 @@
   door's wall; other rooms keep their walked outline, moved with their door. Then the
   rooms are arranged as a set: none overlaps another or a hallway.
 - ``plan.extra["adjustment"]``: the warp (nodes, rotations, translations), so that
-  traces can be drawn and checked in the plan's frame (:func:`plan_traces`).
+  traces can be drawn and checked in the plan's frame (:func:`plan_traces`), and the
+  standard errors of the hallways, walls and landmarks
+  (:func:`floored.adjust.uncertainty.standard_errors`).
 """
 
 from __future__ import annotations
@@ -23,8 +25,11 @@ from shapely.ops import nearest_points
 
 from floored.adjust.constraints import Angle, Constraint, RoomShape
 from floored.adjust.deformation import bind_nearest, stack, warp_points
+from floored.adjust.nearby import NearbyArea
 from floored.adjust.network import HallwayNetwork
+from floored.adjust.room_rows import with_room_rows
 from floored.adjust.solver import HallwayFit, LandmarkEvidence, Solution
+from floored.adjust.uncertainty import standard_errors
 from floored.geometry import exterior_ring, polygon_parts, ring_polygon, room_polygon, union
 from floored.mapping.uncorrected import SIMPLIFY, best_estimates, room_walks
 from floored.model import Corner, Document, FloorMap, Hallway, LandmarkEstimate, Room, Wall
@@ -40,9 +45,9 @@ SPILL_RADIUS_M = 0.3
 DEAD_END_M = 0.3
 """A walk turns back this short of a dead end's wall."""
 WALK_MARGIN_M = 0.3
-"""A walk's run along a straight hallway whose median step lies outside the hallway is
-moved across it, just far enough to bring that median this far inside its wall (see
-:func:`walk_shifts`)."""
+"""A walk's run along a straight hallway that lies outside the hallway at its first or
+last step (by the line fitted to its steps) is moved across it there, just far enough to
+bring it this far inside its wall (see :func:`walk_shifts`)."""
 DOOR_SNAP_M = 3.0
 """A door whose estimate lies this deep or less inside the plan's hallway area is moved,
 across its wall towards its room, to the hallway's edge (see :func:`door_on_edge`)."""
@@ -100,28 +105,50 @@ def walk_shifts(
 
     The warp moves the floor smoothly, so walks that the input placed a few metres
     beside the others (a walk matched to the map with an error) stay beside the hallway
-    they walked. Each run of a walk along a hallway held straight is therefore moved
-    across it by the least that brings its median step ``WALK_MARGIN_M`` inside the
-    hallway's walls: a per-walk correction, as pose-graph SLAM makes per pose. Keys per
-    trace id: (point index, dx, dy) at each run's first and last point (zero for runs
-    that stay); between them and beyond, the shift is interpolated in point index
-    (:func:`shifted`), so the walk stays one line. ``warped``: :func:`warped_walks`."""
+    they walked, and a walk that entered a hallway a degree or two off its heading
+    drifts across it. Each run of a walk along a hallway held straight is therefore
+    moved across it, at its first and at its last step, by the least that brings it
+    ``WALK_MARGIN_M`` inside the hallway's walls (:func:`run_offsets`): a per-walk
+    correction of place and heading, as pose-graph SLAM makes per pose. Keys per trace
+    id: (point index, dx, dy) at each run's first and last point (zero for ends that
+    stay); between them and beyond, the shift is interpolated in point index
+    (:func:`shifted`), so the walk stays one line. ``warped``: :func:`warped_walks`.
+
+    Measured over the 30 simulated floors (seeds 1-5): moving runs by their median step
+    alone left 55 m of a corridor walk that entered 1.5 degrees off outside the hallway,
+    drawn as a walked strip beside it (corridor seed 2, hallway F 71.1%; 76.2% now);
+    the mean map F went from 93.3 to 93.6% and the room IoU from 0.674 to 0.681."""
     keys: dict[int, list[tuple[int, float, float]]] = {}
     moved_any: set[int] = set()
     for seg in net.segments:
         h = sol.hallways.get(seg.id)
         for ti, i, j in seg.runs:
-            d = np.zeros(2)
+            di = dj = np.zeros(2)
             if h is not None:
-                off = float(np.median((warped[ti][i : j + 1] - h.origin()) @ h.normal()))
+                ends = run_offsets(warped[ti][i : j + 1], h)
                 room = max(0.5 * h.width - WALK_MARGIN_M, 0.0)
-                if abs(off) > room:
-                    d = -(off - np.sign(off) * room) * h.normal()
+                di, dj = (-(off - np.clip(off, -room, room)) * h.normal() for off in ends)
+                if np.any(di) or np.any(dj):
                     moved_any.add(ti)
             keys.setdefault(ti, []).extend(
-                [(i, float(d[0]), float(d[1])), (j, float(d[0]), float(d[1]))]
+                [(i, float(di[0]), float(di[1])), (j, float(dj[0]), float(dj[1]))]
             )
     return {doc.traces[ti].id: sorted(keys[ti]) for ti in sorted(moved_any)}
+
+
+def run_offsets(points: np.ndarray, h: HallwayFit) -> tuple[float, float]:
+    """Where a walk's run lies across a straight hallway at its first and at its last
+    step: a line fitted by least squares to the steps' offsets against their stations,
+    so that a walk whose heading was off by a degree or two (its offset growing along
+    the run) is measured at both ends, not only at its middle; the hand swing averages
+    out."""
+    rel = points - h.origin()
+    s, off = rel @ h.direction(), rel @ h.normal()
+    if len(s) < 3 or float(np.ptp(s)) < 1e-6:
+        m = float(np.median(off))
+        return m, m
+    slope, icept = np.polyfit(s, off, 1)
+    return float(icept + slope * s[0]), float(icept + slope * s[-1])
 
 
 def shifted(points: np.ndarray, keys: list[tuple[int, float, float]] | None) -> np.ndarray:
@@ -469,6 +496,7 @@ def _rooms(
     tries: list[tuple] = []
     moved_doors: dict[str, np.ndarray] = {}
     shapely.prepare(hallways)
+    nearby = NearbyArea(hallways)
     for room_id in sorted(walks):
         t = walks[room_id]
         door = est.get(t.door or "")
@@ -484,17 +512,39 @@ def _rooms(
         else:
             way = pts.mean(axis=0) - pts[0]
         here = np.array([door.x, door.y])
-        room = _placed(room_id, c, pts, door, turn, here, hallways)
-        edge = door_on_edge(here, _rotated(way, turn), hallways)
+        # Only the hallways this room can reach (the same results, without measuring
+        # every room against the whole floor's hallways).
+        near = nearby.around(here, _room_reach(c, pts))
+        shapely.prepare(near)
+        room = _placed(room_id, c, pts, door, turn, here, near)
+        edge = door_on_edge(here, _rotated(way, turn), near)
         if edge is not here:
-            at_edge = _placed(room_id, c, pts, door, turn, edge, hallways)
-            if _kept_area(at_edge, hallways) >= _kept_area(room, hallways):
+            at_edge = _placed(room_id, c, pts, door, turn, edge, near)
+            if _kept_area(at_edge, near) >= _kept_area(room, near):
                 room = at_edge
                 moved_doors[door.id] = edge
         if room is not None:
             rooms.append(room)
             tries.append((room_id, c, pts, door, turn, moved_doors.get(door.id, here)))
     return _entries(rooms, tries, hallways, moved_doors), moved_doors
+
+
+def _room_reach(c: RoomShape | None, pts: np.ndarray) -> float:
+    """How far from its door's estimate any place of a room can reach: its outline
+    (grown, turned about any point of it) at its door, moved to a hallway's edge
+    (``DOOR_SNAP_M``) and then towards a hallway (``DOOR_TO_ROOM_M``), with a metre
+    to spare."""
+    if c is not None:
+        ring = np.asarray(c.ring, dtype=np.float64).reshape(-1, 2)
+        origin = np.asarray(c.door_point, dtype=np.float64)
+        far = float(np.hypot(*(ring - origin).T).max(initial=0.0)) + max(3.0 * c.inset, 0.5)
+        if c.center is not None and c.radius is not None:
+            gap = float(np.hypot(*(np.asarray(c.center, dtype=np.float64) - origin)))
+            far = max(far, gap + c.radius + c.inset)
+        far *= 2.0  # the outline turns about its point nearest the door, anywhere on it
+    else:
+        far = float(np.hypot(*(pts - pts[0]).T).max(initial=0.0))
+    return far + DOOR_SNAP_M + DOOR_TO_ROOM_M + 1.0
 
 
 def _entries(
@@ -509,19 +559,22 @@ def _entries(
     out and cost 0.7 points of whole-map F)."""
     polys = [room_polygon(r) for r in rooms]
     tree = shapely.STRtree(polys)
+    nearby = NearbyArea(hallways)
     for k, (room_id, c, pts, door, turn, here) in enumerate(tries):
-        if entered(polys[k], hallways, here):
+        # The hallways this room can reach (see _rooms).
+        halls = nearby.around(np.array([door.x, door.y]), _room_reach(c, pts))
+        if entered(polys[k], halls, here):
             continue
         # The rooms it may reach, turned about its door (or moved to a hallway's edge).
         reach = float(np.hypot(*(np.asarray(polys[k].exterior.coords) - here).T).max())
         near = tree.query(Point(here).buffer(reach + DOOR_TO_ROOM_M))
         others = union(polys[j] for j in near if j != k)
-        place = door_to_hallway(here, hallways)
-        again = _placed(room_id, c, pts, door, turn, place, hallways, others)
+        place = door_to_hallway(here, halls)
+        again = _placed(room_id, c, pts, door, turn, place, halls, others)
         if again is None:
             continue
         poly = room_polygon(again)
-        if not entered(poly, hallways, place):
+        if not entered(poly, halls, place):
             continue
         if not others.is_empty and poly.intersection(others).area > ENTRY_OVERLAP * poly.area:
             continue
@@ -592,6 +645,7 @@ def build_plan(
             e.x, e.y = float(moved_doors[e.id][0]), float(moved_doors[e.id][1])
     doors = {e.id: (e.x, e.y) for e in landmarks}
     arranged = arrange_rooms(rooms, hall_area, doors=doors)
+    arranged = with_room_rows(arranged, constraints, sol.hallways, hall_area, doors)
     _doors_onto_rooms(landmarks, arranged.rooms, hall_area)
     plan = FloorMap(
         walls=walls,
@@ -610,6 +664,7 @@ def build_plan(
                     tid: [[int(k), round(dx, 4), round(dy, 4)] for k, dx, dy in keys]
                     for tid, keys in walks.items()
                 },
+                "standard_errors": standard_errors(sol, landmarks, doc),
             },
         },
     )

@@ -36,6 +36,7 @@ from scipy.optimize import least_squares
 from floored.adjust.constraints import Angle, Constraint, HallwayStraight, WallLine
 from floored.adjust.deformation import Binding, bind_along, bind_nearest, stack, warp_points
 from floored.adjust.network import HallwayNetwork
+from floored.adjust.uncertainty import covariance_blocks
 from floored.structure.lines import angle_diff_pi
 
 SIGMA = {
@@ -47,6 +48,7 @@ SIGMA = {
     "node_turn_rad": np.radians(1.0),
     "walk_bias_m": 0.1,
     "wall_m": 0.5,
+    "wall_bias_m": 0.2,  # shared by the landmarks of one wall (see the note below)
     "wall_rad": np.radians(1.0),
     "angle_rad": np.radians(0.001),
 }
@@ -55,7 +57,10 @@ degrees per edge. Where a hallway lies comes mostly from the walks: people walk 
 its middle (``walk_bias_m``, 10 cm), and the median walk at every node is a good
 estimate, while a landmark's own place across its wall is off by up to a metre or more
 in rough inputs (across error p90 1.2 m, biased per wall), so a wall landmark pulls
-with 0.5 m; the vote still sets the orientation (1 degree) and the width. Measured on
+with 0.5 m, plus ``wall_bias_m`` (20 cm) times the square root of its wall's landmark
+count: the error a wall's landmarks share is counted once, not once per landmark (a
+wall of 13 pulls each with 0.86 m). The vote still sets the orientation (1 degree) and
+the width. Measured on
 the six simulated buildings: walls at 15 cm and walks at 30 cm put the corridor's
 rectangle 0.6 m off its walks and truth. The rotation gauge is tight so that, under
 the soft-L1 loss, it is an L1 cost beyond a tenth of a degree: the floor's frame is the
@@ -128,6 +133,10 @@ class Solution:
     iterations: int = 0
     cost: float = 0.0
     ignored: list[str] = field(default_factory=list)
+    covariance: dict[str, np.ndarray] = field(default_factory=dict)
+    """Per straight hallway (by segment id): the covariance of its (orientation, centreline
+    offset, width); per free wall (by key): of its (orientation, offset); given the warp
+    (:mod:`floored.adjust.uncertainty`)."""
 
 
 def _wrap(a: np.ndarray) -> np.ndarray:
@@ -175,6 +184,17 @@ def _tie_orientations(
     return root, tie, loose
 
 
+def wall_landmark_sd(count: np.ndarray) -> np.ndarray:
+    """The standard deviation each landmark of a wall of ``count`` landmarks pulls it
+    with. The landmarks of one wall share part of their error (``wall_bias_m``: the
+    walks that saw them were placed off together), so n of them tell as much about the
+    line as n independent ones at this sd: together at most 1 / wall_bias_m**2, however
+    many there are, instead of growing with n."""
+    return np.sqrt(
+        SIGMA["wall_m"] ** 2 + np.asarray(count, dtype=float) * SIGMA["wall_bias_m"] ** 2
+    )
+
+
 def landmark_bindings(
     net: HallwayNetwork,
     evidence: dict[str, LandmarkEvidence],
@@ -220,7 +240,8 @@ def solve(
             else:
                 walls.append(c)
     angles = [c for c in constraints if isinstance(c, Angle) and c.a in held and c.b in held]
-    ignored += [c.key for c in constraints if isinstance(c, Angle) and c not in angles]
+    kept = {c.key for c in angles}  # a set: 40,000 corners searched a list 40,000 times
+    ignored += [c.key for c in constraints if isinstance(c, Angle) and c.key not in kept]
 
     evidence = dict(landmarks)
     for w in walls:  # the vote moves each landmark across onto its wall's line
@@ -280,11 +301,11 @@ def solve(
     w0 = np.array([c.width for c in hallways])
     w_sd = np.array([max(c.width_sd, 0.02) for c in hallways])
     # Wall landmarks.
-    wl_ids, wl_h, wl_f, wl_side, wl_theta = [], [], [], [], []
+    wl_ids, wl_h, wl_f, wl_side, wl_theta, wl_n = [], [], [], [], [], []
     for w in walls:
-        for lid in w.landmarks:
-            if wall_of.get(lid) != w.key:
-                continue
+        held = [lid for lid in w.landmarks if wall_of.get(lid) == w.key]
+        for lid in held:
+            wl_n.append(len(held))
             wl_ids.append(lid)
             wl_h.append(h_index[w.segment] if w.segment is not None else -1)
             wl_f.append(f_index[w.key] if w.segment is None else -1)
@@ -296,6 +317,7 @@ def solve(
     wl_side_a = np.asarray(wl_side, dtype=float)
     wl_theta_a = np.asarray(wl_theta, dtype=float)
     on_h = wl_h_a >= 0
+    wl_sw = wall_landmark_sd(np.asarray(wl_n, dtype=float))
     free_theta0 = np.array([w.phi for w in free])
     free_centre = np.array(
         [
@@ -358,7 +380,7 @@ def solve(
             )
             rel = pw - c0
             across = -np.sin(th_w) * rel[:, 0] + np.cos(th_w) * rel[:, 1] - rho
-            out.append(across / SIGMA["wall_m"])
+            out.append(across / wl_sw)
             out.append(_wrap(wl_theta_a + turn - th_w) / SIGMA["wall_rad"])
         else:
             out += [np.zeros(0), np.zeros(0)]
@@ -440,16 +462,17 @@ def solve(
             th_w, c0 = wall_frame(hv, fv)
             rel = pw - c0
             nx, ny = -np.sin(th_w), np.cos(th_w)
-            sw, sr = SIGMA["wall_m"], SIGMA["wall_rad"]
+            sw, sr = wl_sw, SIGMA["wall_rad"]
             k_nodes, k_w = wl_bind.nodes, wl_bind.weights  # (L, K)
             ak = a[k_nodes]
             dk = wl_xy[:, None, :] - g[k_nodes]
             ca, sa = np.cos(ak), np.sin(ak)
             dpx, dpy = -sa * dk[..., 0] - ca * dk[..., 1], ca * dk[..., 0] - sa * dk[..., 1]
             r = (row + np.arange(n_l))[:, None]
-            put(r, a_col(k_nodes), k_w * (nx[:, None] * dpx + ny[:, None] * dpy) / sw)
-            put(r, tx_col(k_nodes), k_w * nx[:, None] / sw)
-            put(r, tx_col(k_nodes) + 1, k_w * ny[:, None] / sw)
+            sw_k = sw[:, None]
+            put(r, a_col(k_nodes), k_w * (nx[:, None] * dpx + ny[:, None] * dpy) / sw_k)
+            put(r, tx_col(k_nodes), k_w * nx[:, None] / sw_k)
+            put(r, tx_col(k_nodes) + 1, k_w * ny[:, None] / sw_k)
             r1 = row + np.arange(n_l)
             theta_cols = np.where(on_h, th_col[hk] if len(hv) else 0, F0 + 2 * fk)
             put(r1, theta_cols, (-np.cos(th_w) * rel[:, 0] - np.sin(th_w) * rel[:, 1]) / sw)
@@ -533,4 +556,25 @@ def solve(
         iterations=int(result.nfev) if result is not None else 0,
         cost=float(result.cost) if result is not None else 0.0,
         ignored=ignored,
+        covariance=_covariance(result, hallways, free, th_col, H0, F0),
     )
+
+
+def _covariance(
+    result: object,
+    hallways: list[HallwayStraight],
+    free: list[WallLine],
+    th_col: np.ndarray,
+    h0: int,
+    f0: int,
+) -> dict[str, np.ndarray]:
+    """The structure's covariance given the warp, from the solve's Jacobian (see
+    :mod:`floored.adjust.uncertainty`); empty when nothing was solved."""
+    jac = getattr(result, "jac", None)
+    if jac is None or not (hallways or free):
+        return {}
+    blocks = [np.array([th_col[k], h0 + 4 * k + 1, h0 + 4 * k + 2]) for k in range(len(hallways))]
+    blocks += [np.array([f0 + 2 * k, f0 + 2 * k + 1]) for k in range(len(free))]
+    covs = covariance_blocks(jac, blocks)
+    keys = [c.segment for c in hallways] + [w.key for w in free]
+    return dict(zip(keys, covs, strict=True))

@@ -34,7 +34,7 @@ from shapely.geometry.polygon import orient
 from floored.checks import DOOR_REACH
 from floored.errors import InputError
 from floored.export.occupancy import room_doors
-from floored.geometry import circle_ring, polygon_parts, ring_polygon
+from floored.geometry import circle_ring, polygon_parts, ring_polygon, union
 from floored.io.geojson import CIRCLE_VERTICES
 from floored.mapping import current_map
 from floored.model import Document
@@ -89,8 +89,7 @@ class IndoorPlan:
 
     def union_area(self) -> BaseGeometry:
         """The union of every room and hallway (the level's outline)."""
-        shapes = [a.shape for a in [*self.rooms, *self.hallways]]
-        return shapely.union_all(shapes) if shapes else Polygon()
+        return union(a.shape for a in [*self.rooms, *self.hallways])
 
 
 def require_georef(doc: Document, fmt: str) -> dict[str, float]:

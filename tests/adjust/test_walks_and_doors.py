@@ -17,7 +17,9 @@ from floored.adjust.plan import (
     door_on_edge,
     door_to_hallway,
     plan_traces,
+    run_offsets,
 )
+from floored.adjust.solver import HallwayFit
 from floored.builtin_cues.corners import RightAngleCorners
 from floored.builtin_cues.rooms import RoomShapes
 from floored.builtin_cues.walls import CollinearWalls
@@ -74,6 +76,43 @@ def test_a_walk_of_the_hallway_but_outside_its_walls_is_moved_inside():
     rest = [h for h in doc.map.hallways if not h.straight]
     assert sum(shapely.Polygon(h.polygon).area for h in rest) < 1.0, "no band beside it"
     assert check_plan(doc, doc.map).trace_coverage > 0.99
+
+
+def test_a_walk_that_entered_its_corridor_skewed_is_brought_inside_along_its_length():
+    # The 60 m corridor walked twice down its middle, and once by a walk whose heading
+    # was 4 degrees off: on the middle line at its middle, 1.9 m off it at either end.
+    data = _beside(0.0)
+    rng = np.random.default_rng(3)
+    s = np.arange(2.0, 58.0, 0.7)
+    skew = np.tan(np.radians(4.0)) * (s - 30.0)
+    data["traces"].append(
+        {
+            "id": "T8",
+            "kind": "hallway",
+            "points": np.column_stack([s, skew + rng.normal(0, 0.05, len(s))]).tolist(),
+        }
+    )
+    doc = parse_document(data)
+    optimize(doc, _registry(CollinearWalls, RightAngleCorners))
+    (hall,) = [h for h in doc.map.hallways if h.straight]
+    (x0, y0), (x1, y1) = hall.axis
+    u = np.array([x1 - x0, y1 - y0]) / np.hypot(x1 - x0, y1 - y0)
+    walk = plan_traces(doc, doc.map)[[t.id for t in doc.traces].index("T8")]
+    off = (walk - np.array([x0, y0])) @ np.array([-u[1], u[0]])
+    assert np.abs(off).max() < 0.5 * hall.width, "inside the walls at both ends"
+    assert np.abs(off[[0, -1]]).min() > 0.4, "moved no more than it had to"
+    rest = [h for h in doc.map.hallways if not h.straight]
+    assert sum(shapely.Polygon(h.polygon).area for h in rest) < 1.0, "no strip beside it"
+    assert check_plan(doc, doc.map).trace_coverage > 0.99
+
+
+def test_a_runs_offsets_are_measured_at_both_ends_by_a_fitted_line():
+    h = HallwayFit("S1", 0.0, np.zeros(2), 0.0, 2.5, 0.0)
+    s = np.linspace(0.0, 40.0, 60)
+    swing = 0.3 * np.sin(s)  # the hand swing averages out
+    first, last = run_offsets(np.column_stack([s, 0.5 + 0.05 * s + swing]), h)
+    assert first == pytest.approx(0.5, abs=0.1) and last == pytest.approx(2.5, abs=0.1)
+    assert run_offsets(np.array([[0.0, 0.7], [0.0, 0.7]]), h) == (0.7, 0.7)
 
 
 def test_parallel_walks_a_few_metres_apart_are_one_hallway_with_a_bundle():

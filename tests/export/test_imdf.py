@@ -175,7 +175,15 @@ def test_the_geometry_rules_hold(archive):
 
 def test_an_opening_planted_off_the_boundary_is_found(archive):
     files = json.loads(json.dumps(archive))
-    opening = files["opening"]["features"][0]
+    boundaries = [local(u["geometry"]).boundary for u in files["unit"]["features"]]
+
+    def clearance(f) -> float:
+        """How far the opening is from the second nearest unit boundary (a door sits on
+        two: its room's and its hallway's, which may lie a few centimetres apart)."""
+        line = local(f["geometry"])
+        return sorted(line.distance(b) for b in boundaries)[min(2, len(boundaries) - 1)]
+
+    opening = max(files["opening"]["features"], key=clearance)
     # 5 cm north of where it was, about 4.5e-7 degrees of latitude
     opening["geometry"]["coordinates"] = [
         [lon, lat + 4.5e-7] for lon, lat in opening["geometry"]["coordinates"]
