@@ -22,6 +22,7 @@ import copy
 import dataclasses
 import json
 import math
+import statistics
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -96,6 +97,8 @@ class Report:
     checks_after: Checks | None = None
     not_run: list[str] = field(default_factory=list)
     """Cues that could not run at all (failed to load, incompatible), each with why."""
+    standard_errors: dict[str, Any] = field(default_factory=dict)
+    """The plan's standard errors (:func:`floored.adjust.uncertainty.standard_errors`)."""
 
     @property
     def ok(self) -> bool:
@@ -132,7 +135,30 @@ class Report:
 
             lines += ["", "checks against the plan's own evidence (no truth)"]
             lines.append(compare_table(self.checks_before, self.checks_after))
+        lines += _standard_error_lines(self.standard_errors)
         return "\n".join(lines)
+
+
+def _standard_error_lines(se: dict[str, Any]) -> list[str]:
+    """Medians and maxima of the plan's standard errors, for the report."""
+    rows = [
+        ("hallway walls, across", [v.get("across_m") for v in se.get("walls", {}).values()]),
+        ("hallway widths", [v.get("width_m") for v in se.get("hallways", {}).values()]),
+        (
+            "landmarks, across their wall",
+            [v.get("across_m") for v in se.get("landmarks", {}).values()],
+        ),
+    ]
+    out = []
+    for name, values in rows:
+        xs = [float(x) for x in values if isinstance(x, int | float)]
+        if xs:
+            out.append(
+                f"{name:<30} median ±{statistics.median(xs):.2f} m, largest ±{max(xs):.2f} m"
+            )
+    if out:
+        out = ["", "standard errors of the plan (given the warp; see README, Trust)"] + out
+    return out
 
 
 def _output_lines(run: CueRun) -> list[str]:
@@ -297,6 +323,9 @@ def optimize(
                 checks = _accept(doc, snap, cue_class, params.get(record.id), run, checks, timeout)
         report.runs.append(run)
     report.checks_after = checks
+    adjustment = doc.map.extra.get("adjustment") if doc.map is not None else None
+    if isinstance(adjustment, dict) and isinstance(adjustment.get("standard_errors"), dict):
+        report.standard_errors = adjustment["standard_errors"]
     feedback.progress(1.0)
     return report
 

@@ -69,6 +69,7 @@ def moved(sol: Solution, net: HallwayNetwork, angle: float, shift: np.ndarray) -
         iterations=sol.iterations,
         cost=sol.cost,
         ignored=sol.ignored,
+        covariance=sol.covariance,
     )
 
 

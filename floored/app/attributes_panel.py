@@ -137,10 +137,11 @@ class AttributesPanel(QWidget):
         self.pages.setCurrentIndex(1)
         self._room = room
 
-    def show_door(self, door: Landmark) -> None:
-        """Show a door's width and type."""
+    def show_door(self, door: Landmark, placed: str = "") -> None:
+        """Show a door's width and type (``placed``: how sure the solve is of its place,
+        see :mod:`floored.app.standard_errors`)."""
         self._room, self._door = None, None
-        self.title.setText(f"Door {door.id}")
+        self.title.setText(f"Door {door.id}" + (f" · {placed}" if placed else ""))
         width = door.extra.get(DOOR_WIDTH_KEY)
         try:
             self.width.setValue(float(width) if width is not None else UNSET_WIDTH)

@@ -40,6 +40,7 @@ from floored.app.proposals_panel import ProposalsPanel
 from floored.app.session import Session
 from floored.app.settings import Settings
 from floored.app.snap_overlay import SnapController
+from floored.app.standard_errors import landmark_error_text, wall_error_text
 from floored.app.validator_dock import Validation, Validator, ValidatorPanel
 from floored.app.window_actions import (
     accept_all_text,
@@ -585,7 +586,9 @@ class MainWindow(QMainWindow):
             wall = next((w for w in fmap.walls if w.id == ident), None)
             if wall is not None:
                 length = LineString([wall.a, wall.b]).length
-                self.selection_label.setText(f"Wall {ident} · {length:.2f} m")
+                sd = wall_error_text(fmap, ident)
+                placed = f" · placed to {sd} (standard error)" if sd else ""
+                self.selection_label.setText(f"Wall {ident} · {length:.2f} m{placed}")
 
     def _show_attributes(self) -> None:
         """The attributes dock shows the one selected room or door."""
@@ -594,7 +597,7 @@ class MainWindow(QMainWindow):
         if door is not None:
             landmark = next((lm for lm in self.session.doc.landmarks if lm.id == door), None)
             if landmark is not None:
-                panel.show_door(landmark)
+                panel.show_door(landmark, landmark_error_text(self.session.current_map(), door))
                 return
         selected = self.scene.selected_elements()
         if len(selected) == 1 and selected[0][0] == "room":
@@ -604,7 +607,9 @@ class MainWindow(QMainWindow):
                 panel.show_room(room)
                 return
         if len(selected) == 1:
-            panel.show_nothing(f"Wall {selected[0][1]}: walls have no attributes")
+            sd = wall_error_text(self.session.current_map(), selected[0][1])
+            placed = f"; the solve placed it to {sd}" if sd else ""
+            panel.show_nothing(f"Wall {selected[0][1]}: walls have no attributes{placed}")
         elif selected:
             panel.show_nothing(f"{len(selected)} elements selected: select one room or door")
         else:
