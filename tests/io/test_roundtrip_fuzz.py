@@ -168,9 +168,18 @@ def apply(doc: dict, mut: tuple) -> None:
     else:
         for lm in doc["landmarks"]:
             for k in ("x", "y"):
-                lm["samples"][k] = [v * value for v in lm["samples"][k]]
+                lm["samples"][k] = [_scaled(v, value) for v in lm["samples"][k]]
         for t in doc["traces"]:
-            t["points"] = [[x * value, y * value] for x, y in t["points"]]
+            t["points"] = [[_scaled(x, value), _scaled(y, value)] for x, y in t["points"]]
+
+
+def _scaled(v, factor: float):  # noqa: ANN001, ANN202
+    """``v`` times ``factor``; a value an earlier mutation made too large for a float
+    (10**400 is a legal JSON number) stays as it is, for the loader to refuse."""
+    try:
+        return v * factor
+    except (OverflowError, TypeError):
+        return v
 
 
 def _check_geojson(path: Path) -> None:
