@@ -11,6 +11,14 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
+HALLWAY_SIDES = ((-1, "R"), (1, "L"))
+"""A straight hallway's two walls: side (-1 right, +1 left of its direction) and tag."""
+
+
+def hallway_wall_id(segment: str, tag: str) -> str:
+    """The plan's id of a straight hallway's wall (``tag`` from ``HALLWAY_SIDES``)."""
+    return f"W{segment}{tag}"
+
 
 @dataclass(frozen=True)
 class HallwayStraight:

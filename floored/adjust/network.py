@@ -315,8 +315,12 @@ def _merge_duplicates(segments: list[Segment], params: NetworkParams) -> list[Se
         segments[i] = Segment.of(np.vstack([a.points, b.points]), a.runs + b.runs, a.id)
         del segments[j]
         near = np.delete(np.delete(near, j, axis=0), j, axis=1)
-        near[i, :] = _maybe_parallel(segments[i : i + 1], segments, params, params.merge_offset_m)[0]
-        near[:, i] = _maybe_parallel(segments, segments[i : i + 1], params, params.merge_offset_m)[:, 0]
+        near[i, :] = _maybe_parallel(segments[i : i + 1], segments, params, params.merge_offset_m)[
+            0
+        ]
+        near[:, i] = _maybe_parallel(segments, segments[i : i + 1], params, params.merge_offset_m)[
+            :, 0
+        ]
 
 
 def _maybe_parallel(

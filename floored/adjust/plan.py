@@ -23,7 +23,7 @@ import shapely
 from shapely.geometry import LineString, Point, Polygon
 from shapely.ops import nearest_points
 
-from floored.adjust.constraints import Angle, Constraint, RoomShape
+from floored.adjust.constraints import HALLWAY_SIDES, Angle, Constraint, RoomShape, hallway_wall_id
 from floored.adjust.deformation import bind_nearest, stack, warp_points
 from floored.adjust.nearby import NearbyArea
 from floored.adjust.network import HallwayNetwork
@@ -260,10 +260,10 @@ def _hallways(
         rects.append(Polygon(ring))
         o, u = h.origin(), h.direction()
         wall_ids = []
-        for side, tag in ((-1, "R"), (1, "L")):
+        for side, tag in HALLWAY_SIDES:
             base = o + 0.5 * side * h.width * h.normal()
             a, b = base + s0 * u, base + s1 * u
-            wid = f"W{seg_id}{tag}"
+            wid = hallway_wall_id(seg_id, tag)
             walls.append(
                 Wall(
                     wid,

@@ -26,6 +26,8 @@ import numpy as np
 from scipy import sparse
 from scipy.sparse.linalg import splu
 
+from floored.adjust.constraints import HALLWAY_SIDES, hallway_wall_id
+
 if TYPE_CHECKING:
     from floored.adjust.solver import Solution
     from floored.model import Document, LandmarkEstimate
@@ -109,8 +111,8 @@ def standard_errors(
             "centreline_m": round(line_sd(cov, np.array([0.0, 1.0, 0.0])), 4),
             "width_m": round(line_sd(cov, np.array([0.0, 0.0, 1.0])), 4),
         }
-        for side, tag in ((-1, "R"), (1, "L")):
-            walls[f"W{seg_id}{tag}"] = {
+        for side, tag in HALLWAY_SIDES:
+            walls[hallway_wall_id(seg_id, tag)] = {
                 "across_m": round(line_sd(cov, np.array([0.0, 1.0, 0.5 * side])), 4)
             }
     marks: dict[str, dict[str, float]] = {}
@@ -120,16 +122,14 @@ def standard_errors(
         key = sol.wall_of.get(e.id, "")
         wall = sol.walls.get(key)
         across, along = sample_spread(s.x, s.y, s.weight, e.phi)
-        if wall is not None:
-            station = float(
-                (np.array([e.x, e.y]) - wall.origin) @ [np.cos(wall.theta), np.sin(wall.theta)]
-            )
-            if wall.segment is not None and wall.segment in sol.covariance:
-                h = sol.hallways[wall.segment]
-                station = float((np.array([e.x, e.y]) - h.origin()) @ h.direction())
-                g = np.array([-station, 1.0, 0.5 * wall.side])
-                across = line_sd(sol.covariance[wall.segment], g)
-            elif key in sol.covariance:
-                across = line_sd(sol.covariance[key], np.array([-station, 1.0]))
+        xy = np.array([e.x, e.y])
+        if wall is not None and wall.segment in sol.covariance:  # a hallway's wall
+            h = sol.hallways[wall.segment]
+            station = float((xy - h.origin()) @ h.direction())
+            g = np.array([-station, 1.0, 0.5 * wall.side])
+            across = line_sd(sol.covariance[wall.segment], g)
+        elif wall is not None and key in sol.covariance:  # a free wall
+            station = float((xy - wall.origin) @ [np.cos(wall.theta), np.sin(wall.theta)])
+            across = line_sd(sol.covariance[key], np.array([-station, 1.0]))
         marks[e.id] = {"across_m": round(across, 4), "along_m": round(along, 4)}
     return {"hallways": halls, "walls": walls, "landmarks": marks}
