@@ -63,6 +63,26 @@ def union(geoms: Iterable[BaseGeometry]) -> BaseGeometry:
     return shapely.union_all(items, grid_size=UNION_GRID_M) if items else Polygon()
 
 
+def checked_union(geoms: Iterable[BaseGeometry]) -> BaseGeometry:
+    """The union of many curved areas (buffered walks), some three times as fast as
+    :func:`union`: GEOS's floating overlay, taken only when it keeps a point of every
+    input (the way it failed, a polygon dropped whole, is then seen), else
+    :func:`union`. For the uncorrected map's trace areas; the plan's straight-edged
+    rooms and hallways, whose edges nearly coincide, stay on the grid."""
+    items = [g for g in geoms if not g.is_empty]
+    if not items:
+        return Polygon()
+    try:
+        area = shapely.union_all(items)
+    except shapely.errors.GEOSException:
+        return union(items)
+    inner = shapely.point_on_surface(np.asarray(items, dtype=object))
+    shapely.prepare(area)
+    if area.is_empty or not shapely.intersects(area, inner).all():
+        return union(items)
+    return area
+
+
 def map_hallway_area(m: FloorMap) -> BaseGeometry:
     """Union of a plan's hallways."""
     return union(hallway_polygon(h) for h in m.hallways)

@@ -18,7 +18,6 @@ cue.
 
 from __future__ import annotations
 
-import copy
 import dataclasses
 import json
 import math
@@ -48,6 +47,7 @@ from floored.cues.v1 import as_v2
 from floored.errors import InputError, one_line_error
 from floored.mapping import current_map
 from floored.model import Document, FloorMap
+from floored.model.elements import tree_copy
 from floored.registry import Registry
 
 if TYPE_CHECKING:
@@ -444,7 +444,7 @@ def _accept(
     if outcome.value is None:
         return before
     doc.map = work.map.clone() if work.map is not None else None
-    extra = copy.deepcopy(work.extra)
+    extra = tree_copy(work.extra)
     doc.extra.clear()
     doc.extra.update(extra)
     carry_caches(work, doc)  # the next cue's accepting may need no new solve

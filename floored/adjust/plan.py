@@ -18,8 +18,11 @@
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import shapely
+import shapely.affinity
 from shapely.geometry import LineString, Point, Polygon
 from shapely.ops import nearest_points
 
@@ -70,6 +73,9 @@ hallways as lines that read as mistakes (the input map, the Before view, keeps t
 whole)."""
 DOOR_MEET_M = 0.05
 """Where a room's outline comes this close to the hallway area, the two meet."""
+WALK_OUTLINES_KEPT = 16384
+"""Room walk outlines remembered (:func:`walk_outline`): more rooms than a floor of
+5,000 landmarks has, a few tens of MB at most."""
 
 
 def landmark_evidence(doc: Document) -> dict[str, LandmarkEvidence]:
@@ -458,16 +464,16 @@ def _placed(
     # A walked outline as walked, turned with its wall. On the second try (``others``
     # given: the other rooms' area) the quarter turn about the door that keeps it a way
     # in, with the least overlap of hallways and rooms, as place_room does.
-    rel = pts - pts[0]
+    outline = walk_outline(np.ascontiguousarray(pts - pts[0], dtype=np.float64).tobytes())
+    if outline is None:
+        return None
     best: tuple | None = None
     for k in range(4 if others is not None else 1):
         angle = turn + k * np.pi / 2
-        ca, sa = np.cos(angle), np.sin(angle)
-        moved = np.column_stack([ca * rel[:, 0] - sa * rel[:, 1], sa * rel[:, 0] + ca * rel[:, 1]])
-        parts = polygon_parts(ring_polygon(moved + door_xy).simplify(SIMPLIFY))
-        if not parts:
-            return None
-        poly = parts[0]
+        ca, sa = float(np.cos(angle)), float(np.sin(angle))
+        poly = shapely.affinity.affine_transform(
+            outline, [ca, -sa, sa, ca, float(door_xy[0]), float(door_xy[1])]
+        )
         if others is None:
             return Room(room_id, exterior_ring(poly), "polygon", door.id)
         in_hall = poly.intersection(hallways).area if not hallways.is_empty else 0.0
@@ -477,6 +483,18 @@ def _placed(
             best = (key, poly)
     assert best is not None
     return Room(room_id, exterior_ring(best[1]), "polygon", door.id)
+
+
+@functools.lru_cache(maxsize=WALK_OUTLINES_KEPT)
+def walk_outline(relative: bytes) -> Polygon | None:
+    """The outline of a room walk (its points relative to its first, as float64 bytes:
+    the cache key): made valid, simplified, its largest part; None when nothing is
+    left. A walk does not change between solves, only where its door puts it, so each
+    plan turns and moves this instead of making the walk valid again (on a floor of
+    900 walked rooms that was a second of every solve)."""
+    rel = np.frombuffer(relative, dtype=np.float64).reshape(-1, 2)
+    parts = polygon_parts(ring_polygon(rel).simplify(SIMPLIFY))
+    return parts[0] if parts else None
 
 
 def _rooms(
@@ -614,6 +632,28 @@ def _doors_onto_rooms(
             door.x, door.y = float(to.x), float(to.y)
 
 
+def _solved_parts(
+    doc: Document, net: HallwayNetwork, sol: Solution
+) -> tuple[list[LandmarkEstimate], dict, list[Hallway], list[Wall]]:
+    """The parts of the plan that depend on the solve alone: landmarks, walk shifts,
+    hallways and walls, as new objects the caller may change. They are remembered on
+    the solution: accepting room shapes and rows reuses the solve (they are placed on
+    the plan, not solved), and so these too (a second of every such plan on a floor of
+    5,000 landmarks). A solution is only ever used with the document it was solved for
+    and its snapshots, which have the same traces and landmarks."""
+    cached = sol.__dict__.get("_solved_parts")
+    if cached is None:
+        landmarks = _landmarks(doc, net, sol)
+        warped = warped_walks(doc, net, sol)  # once: the shifts and the walked rest use them
+        walks = walk_shifts(doc, net, sol, warped)
+        hallways, walls = _hallways(doc, net, sol, walks, warped)
+        cached = FloorMap(walls=walls, hallways=hallways, landmarks=landmarks), walks
+        sol.__dict__["_solved_parts"] = cached
+    parts, walks = cached
+    fresh = parts.clone()
+    return fresh.landmarks, walks, fresh.hallways, fresh.walls
+
+
 def build_plan(
     doc: Document,
     net: HallwayNetwork,
@@ -623,10 +663,7 @@ def build_plan(
     """The plan of a solved adjustment, and sentences about rooms left out or trimmed."""
     from floored.structure.room_set import arrange_rooms
 
-    landmarks = _landmarks(doc, net, sol)
-    warped = warped_walks(doc, net, sol)  # once: the shifts and the walked rest use them
-    walks = walk_shifts(doc, net, sol, warped)
-    hallways, walls = _hallways(doc, net, sol, walks, warped)
+    landmarks, walks, hallways, walls = _solved_parts(doc, net, sol)
     held = {lid for w in walls for lid in w.landmarks}
     for e in landmarks:  # a landmark on no solved wall keeps a stub of its own wall
         if e.id in held:

@@ -58,6 +58,7 @@ from shapely.geometry.base import BaseGeometry
 
 from floored.errors import one_line_error
 from floored.model import Document
+from floored.model.elements import tree_copy
 
 T = TypeVar("T")
 
@@ -451,7 +452,7 @@ def snapshot(doc: Document) -> Document:
     (:func:`carry_caches`) and no others."""
     memo: dict[int, Any] = {}
     out = Document(
-        **{f.name: fast_copy(getattr(doc, f.name), memo) for f in dataclasses.fields(doc)}
+        **{f.name: _field_copy(f.name, getattr(doc, f.name), memo) for f in dataclasses.fields(doc)}
     )
     carry_caches(doc, out, memo)
     return out
@@ -484,11 +485,20 @@ def fast_copy(obj: Any, memo: dict[int, Any]) -> Any:
         new = tuple(fast_copy(x, memo) for x in obj)
     elif dataclasses.is_dataclass(t) and hasattr(obj, "__dict__") and not hasattr(t, "__slots__"):
         new = memo[key] = object.__new__(t)
-        new.__dict__.update({k: fast_copy(v, memo) for k, v in obj.__dict__.items()})
+        new.__dict__.update({k: _field_copy(k, v, memo) for k, v in obj.__dict__.items()})
     else:
         return copy.deepcopy(obj, memo)
     memo[key] = new
     return new
+
+
+def _field_copy(name: str, value: Any, memo: dict[int, Any]) -> Any:
+    """A field's copy: an ``extra`` (a JSON-like tree, the plan's largest part on a
+    large floor) by :func:`~floored.model.elements.tree_copy`, the rest by
+    :func:`fast_copy`."""
+    if name == "extra" and type(value) is dict:
+        return tree_copy(value)
+    return fast_copy(value, memo)
 
 
 def _short(value: Any) -> str:
@@ -519,6 +529,16 @@ def _field_names(t: type) -> tuple[str, ...] | None:
     return _FIELDS[t]
 
 
+def _equal(a: Any, b: Any) -> bool:
+    """``a == b`` for containers, False where the comparison cannot say (an array inside
+    raises on ``bool``); then :func:`_diff` walks them item by item. Identical items
+    compare equal (a NaN shared by a copy included), as :func:`_diff` wants."""
+    try:
+        return bool(a == b)
+    except Exception:  # noqa: BLE001 - arrays, or a plugin's odd __eq__
+        return False
+
+
 def _diff(
     a: Any, b: Any, path: str, out: list[str], limit: int, fields: tuple[str, ...] | None = None
 ) -> None:
@@ -541,6 +561,8 @@ def _diff(
             same = a.shape == b.shape and a.dtype == b.dtype and a.tobytes() == b.tobytes()
         if not same:
             out.append(f"{where}: values changed")
+    elif (t is list or t is tuple or t is dict) and _equal(a, b):
+        return  # compared in C: the common case, nothing changed
     elif t is list or t is tuple:
         if len(a) != len(b):
             out.append(f"{where}: {len(a)} -> {len(b)} items")

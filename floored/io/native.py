@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import orjson
 
 from floored.errors import InputError, OutputError
 from floored.io import jsonread as jr
@@ -66,9 +67,35 @@ def load_document(path: str | os.PathLike[str], limits: Limits | None = None) ->
     return doc
 
 
+_DIGITS_ONLY = bytes(ord("0") if chr(i).isdigit() and i < 128 else ord(".") for i in range(256))
+"""A byte table that keeps digits (as "0") and blanks out every other byte."""
+LONG_DIGITS = b"0" * 20
+"""A run of 20 digits: an integer beyond 64 bits, which orjson would read as a float
+(floored's own numbers have at most 17 significant digits, so it never matches them).
+Found with ``bytes.translate``, some five times faster than a regular expression."""
+
+
+def fast_json(raw: bytes) -> Any:
+    """``raw`` parsed by orjson, some four times as fast as the standard library on a
+    large floor; None when orjson refuses it or could read it differently (an integer
+    beyond 64 bits), so that :mod:`json` parses it and says exactly what is wrong.
+    Both keep the last of duplicate keys, and refuse NaN, infinities and lone
+    surrogates (the standard library reads those, and the validation names their JSON
+    path)."""
+    if LONG_DIGITS in raw.translate(_DIGITS_ONLY):
+        return None
+    try:
+        return orjson.loads(raw)
+    except orjson.JSONDecodeError:
+        return None
+
+
 def loads_document(raw: bytes | str) -> Document:
     """Parse a document from JSON text."""
     if isinstance(raw, bytes):
+        data = fast_json(raw)
+        if data is not None:
+            return parse_document(data)
         try:
             text = raw.decode("utf-8")
         except UnicodeDecodeError as exc:

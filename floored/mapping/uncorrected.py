@@ -17,7 +17,7 @@ import shapely
 from shapely.geometry import LineString, MultiPolygon, Polygon
 from shapely.geometry.base import BaseGeometry
 
-from floored.geometry import exterior_ring, polygon_parts, ring_polygon, union
+from floored.geometry import checked_union, exterior_ring, polygon_parts, ring_polygon
 from floored.model import (
     Document,
     FloorMap,
@@ -122,7 +122,7 @@ def trace_hallways(traces: list[Trace], width: float) -> list[Hallway]:
     """Hallway areas: the union of the traces buffered by half the width, one per part."""
     if not traces:
         return []
-    area = union(LineString(t.points).buffer(width / 2, cap_style="flat") for t in traces)
+    area = checked_union(LineString(t.points).buffer(width / 2, cap_style="flat") for t in traces)
     hallways = []
     for i, part in enumerate(polygon_parts(simplified(area, SIMPLIFY)), start=1):
         holes = [np.asarray(r.coords)[:-1] for r in part.interiors]

@@ -7,6 +7,7 @@ so that loading and saving a document never drops data (FORMAT.md section 1).
 from __future__ import annotations
 
 import copy
+import pickle
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -187,8 +188,20 @@ class FloorMap:
                 for c in self.corners
             ],
             source=self.source,
-            extra=dc(self.extra) if self.extra else {},
+            extra=tree_copy(self.extra) if self.extra else {},
         )
+
+
+def tree_copy(value: Any) -> Any:
+    """A deep copy of a JSON-like tree (an ``extra``: dicts and lists of numbers and
+    strings), through pickle, which copies such trees in C some four times faster than
+    ``copy.deepcopy`` walks them (a large floor's plan carries its adjustment's nodes and
+    walk shifts there: tens of thousands of small lists). Anything pickle refuses is
+    copied by ``copy.deepcopy``."""
+    try:
+        return pickle.loads(pickle.dumps(value, protocol=pickle.HIGHEST_PROTOCOL))
+    except Exception:  # noqa: BLE001 - whatever a plugin left in an extra
+        return copy.deepcopy(value)
 
 
 @dataclass

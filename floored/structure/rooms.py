@@ -97,27 +97,35 @@ def place_room(
         quarter = np.pi / 2
         base += float(np.mod(door_phi - (axis + door_turn) + quarter / 2, quarter) - quarter / 2)
     turns = [base] if fit.shape == "circle" else [base + k * np.pi / 2 for k in range(4)]
-    candidates = []
-    for angle in turns:
+
+    def candidate(angle: float) -> tuple[tuple, float, float, Polygon]:
         moved = affinity.translate(
             affinity.rotate(outline, angle, origin=(anchor[0], anchor[1]), use_radians=True),
             door_xy[0] - anchor[0],
             door_xy[1] - anchor[1],
         )
-        in_hall = moved.intersection(hallways).area if not hallways.is_empty else 0.0
-        in_rooms = moved.intersection(rooms).area if not rooms.is_empty else 0.0
+        in_hall = _overlap_area(moved, hallways)
         turn = abs(float(np.angle(np.exp(1j * (angle - base)))))
         if need_entry:
+            in_rooms = _overlap_area(moved, rooms)
             blocked = not entered(moved, hallways, door_xy, in_hall)
             key: tuple = (blocked, round(in_hall + in_rooms, 3), turn)
-        else:
-            key = (round(in_hall, 3), round(in_rooms, 3), turn)
-        candidates.append((key, in_hall, angle, moved))
-    # The walked orientation stands unless it puts much of the room into a hallway.
-    first = candidates[0]
+        else:  # the rooms' overlap only decides between turns: measured when it does
+            key = (round(in_hall, 3), turn)
+        return key, in_hall, angle, moved
+
+    # The walked orientation stands unless it puts much of the room into a hallway; the
+    # other turns are only measured when it does not.
+    first = candidate(turns[0])
     if not need_entry and first[1] <= FLIP_OVERLAP * first[3].area:
         _, in_hall, angle, moved = first
     else:
+        candidates = [first] + [candidate(a) for a in turns[1:]]
+        if not need_entry:
+            candidates = [
+                ((k[0], round(_overlap_area(m, rooms), 3), k[1]), h, a, m)
+                for k, h, a, m in candidates
+            ]
         _, in_hall, angle, moved = min(candidates, key=lambda c: c[0])
     circle = None
     if fit.shape == "circle" and fit.radius is not None:
@@ -127,6 +135,14 @@ def place_room(
         id=room_id, polygon=exterior_ring(moved), shape=fit.shape, door=door_id, circle=circle
     )
     return Placement(room=room, rotation_deg=float(np.degrees(angle)), overlap_m2=in_hall)
+
+
+def _overlap_area(moved: Polygon, area: BaseGeometry) -> float:
+    """The area of ``moved`` inside ``area`` (0 without measuring when they do not meet:
+    ``area`` is usually prepared, which makes that test cheap)."""
+    if area.is_empty or not area.intersects(moved):
+        return 0.0
+    return float(moved.intersection(area).area)
 
 
 def entered(

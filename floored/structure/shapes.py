@@ -127,11 +127,10 @@ def turning_point_polygon(points: np.ndarray, k: int, *, step: float = 0.25) -> 
     return _refit_corners(p, visvalingam(p, max(k, 3)))
 
 
-def _triangle(p: np.ndarray, a: int, i: int, b: int) -> float:
-    """Area of the triangle of point ``i`` and its neighbours ``a`` and ``b``."""
-    return 0.5 * abs(
-        (p[a, 0] - p[i, 0]) * (p[b, 1] - p[i, 1]) - (p[b, 0] - p[i, 0]) * (p[a, 1] - p[i, 1])
-    )
+def _triangle(x: list[float], y: list[float], a: int, i: int, b: int) -> float:
+    """Area of the triangle of point ``i`` and its neighbours ``a`` and ``b`` (plain
+    floats: numpy's scalar indexing made this most of a room fit's time)."""
+    return 0.5 * abs((x[a] - x[i]) * (y[b] - y[i]) - (x[b] - x[i]) * (y[a] - y[i]))
 
 
 def visvalingam(p: np.ndarray, k: int) -> list[int]:
@@ -142,9 +141,13 @@ def visvalingam(p: np.ndarray, k: int) -> list[int]:
     n = len(p)
     if n <= k:
         return list(range(n))
+    x, y = (
+        np.asarray(p, dtype=np.float64)[:, 0].tolist(),
+        np.asarray(p, dtype=np.float64)[:, 1].tolist(),
+    )
     prev = [(i - 1) % n for i in range(n)]
     nxt = [(i + 1) % n for i in range(n)]
-    area = [_triangle(p, prev[i], i, nxt[i]) for i in range(n)]
+    area = [_triangle(x, y, prev[i], i, nxt[i]) for i in range(n)]
     heap = [(area[i], i) for i in range(n)]
     heapq.heapify(heap)
     alive = [True] * n
@@ -158,7 +161,7 @@ def visvalingam(p: np.ndarray, k: int) -> list[int]:
         before, after = prev[i], nxt[i]
         nxt[before], prev[after] = after, before
         for j in (before, after):
-            area[j] = _triangle(p, prev[j], j, nxt[j])
+            area[j] = _triangle(x, y, prev[j], j, nxt[j])
             heapq.heappush(heap, (area[j], j))
     return [i for i in range(n) if alive[i]]
 
