@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import cv2
 import numpy as np
+from scipy import fft as sfft
 from scipy.fft import next_fast_len
 from shapely import affinity
 from shapely.geometry.base import BaseGeometry
@@ -29,8 +30,10 @@ MAX_ROTATION_DEG = 6.0
 COARSE_STEP_DEG = 0.5
 FINE_STEP_DEG = 0.1
 MAX_SHIFT_M = 5.0
+FFT_WORKERS = -1
+"""scipy.fft's threads: every core (the FFTs are most of a large floor's evaluation)."""
 MAX_PIXELS = 4_000_000
-"""Pixels of the alignment raster at most: 32 MB per float64 mask, about 35 FFTs each."""
+"""Pixels of the alignment raster at most: 16 MB per mask, about 35 FFTs each."""
 
 
 def raster_resolution(width_m: float, height_m: float) -> float:
@@ -47,7 +50,9 @@ def rasterise(
     shape: tuple[int, int],
     resolution: float = RESOLUTION,
 ) -> np.ndarray:
-    """A 0/1 float mask of ``geom`` on a grid with lower-left corner (x0, y0)."""
+    """A 0/1 float mask of ``geom`` on a grid with lower-left corner (x0, y0); single
+    precision, which halves the FFTs' time and memory and counts overlaps of millions
+    of pixels to well under one pixel."""
     mask = np.zeros(shape, dtype=np.uint8)
     for poly in polygon_parts(geom):
         rings = [poly.exterior, *poly.interiors]
@@ -55,12 +60,16 @@ def rasterise(
             pts = (np.asarray(ring.coords) - (x0, y0)) / resolution
             pts = np.round(pts * 16).astype(np.int32)  # 4 bits of sub-pixel precision
             cv2.fillPoly(mask, [pts], 0 if k else 1, lineType=cv2.LINE_8, shift=4)
-    return mask.astype(np.float64)
+    return mask.astype(np.float32)
 
 
 def _best_shift(built: np.ndarray, truth_fft: np.ndarray, max_px: int) -> tuple[float, int, int]:
     """Overlap (in pixels) and shift (rows, cols) of the best translation of ``built``."""
-    corr = np.fft.irfft2(truth_fft * np.conj(np.fft.rfft2(built)), s=built.shape)
+    corr = sfft.irfft2(
+        truth_fft * np.conj(sfft.rfft2(built, workers=FFT_WORKERS)),
+        s=built.shape,
+        workers=FFT_WORKERS,
+    )
     rows, cols = built.shape
     dy = np.fft.fftfreq(rows, 1 / rows).astype(int)
     dx = np.fft.fftfreq(cols, 1 / cols).astype(int)
@@ -87,7 +96,7 @@ def best_rigid_alignment(built: BaseGeometry, truth: BaseGeometry) -> dict[str, 
         next_fast_len(int(np.ceil((maxy - y0 + pad) / res)), real=True),
         next_fast_len(int(np.ceil((maxx - x0 + pad) / res)), real=True),
     )
-    truth_fft = np.fft.rfft2(rasterise(truth, x0, y0, shape, res))
+    truth_fft = sfft.rfft2(rasterise(truth, x0, y0, shape, res), workers=FFT_WORKERS)
     max_px = max(1, int(MAX_SHIFT_M / res))
 
     def score(angle: float) -> tuple[float, int, int]:

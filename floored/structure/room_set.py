@@ -32,6 +32,8 @@ the same as cutting one pair at a time.
 from __future__ import annotations
 
 import copy
+import heapq
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -522,19 +524,44 @@ def _simplify_ring(ring: np.ndarray) -> np.ndarray:
     past a small step, tilting the whole wall; here a vertex goes only with the triangle
     it makes with its neighbours, which must be a convex corner (or a straight run) of
     less than ``SIMPLIFY_AREA_M2``, so the outline only loses area and never reaches
-    into a neighbour or a hallway.
+    into a neighbour or a hallway. A heap of the removable vertices and a linked ring
+    (only a removed vertex's neighbours are measured anew) make it n log n; ties go to
+    the vertex first in the ring, as before.
     """
     p = np.asarray(ring, dtype=np.float64)
-    while len(p) > 3:
-        prev, nxt = np.roll(p, 1, axis=0), np.roll(p, -1, axis=0)
-        d1, d2 = p - prev, nxt - p
-        tri = 0.5 * (d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0])  # > 0: a convex corner
-        chord = np.maximum(np.hypot(*(nxt - prev).T), 1e-12)
-        ok = (2 * np.abs(tri) / chord < SIMPLIFY_M) & (tri > -1e-12) & (tri < SIMPLIFY_AREA_M2)
-        if not ok.any():
-            break
-        p = np.delete(p, int(np.argmin(np.where(ok, tri, np.inf))), axis=0)
-    return p
+    n = len(p)
+    if n <= 3:
+        return p
+    x, y = p[:, 0].tolist(), p[:, 1].tolist()
+    prev = [(i - 1) % n for i in range(n)]
+    nxt = [(i + 1) % n for i in range(n)]
+
+    def removable(i: int) -> float | None:
+        """The triangle of vertex ``i`` with its neighbours when it may go, else None."""
+        a, b = prev[i], nxt[i]
+        d1x, d1y, d2x, d2y = x[i] - x[a], y[i] - y[a], x[b] - x[i], y[b] - y[i]
+        tri = 0.5 * (d1x * d2y - d1y * d2x)  # > 0: a convex corner
+        chord = max(math.hypot(x[b] - x[a], y[b] - y[a]), 1e-12)
+        if 2 * abs(tri) / chord < SIMPLIFY_M and -1e-12 < tri < SIMPLIFY_AREA_M2:
+            return tri
+        return None
+
+    current = [removable(i) for i in range(n)]
+    heap = [(t, i) for i, t in enumerate(current) if t is not None]
+    heapq.heapify(heap)
+    alive, left = [True] * n, n
+    while left > 3 and heap:
+        tri, i = heapq.heappop(heap)
+        if not alive[i] or current[i] != tri:
+            continue  # stale: measured anew since
+        alive[i], left = False, left - 1
+        a, b = prev[i], nxt[i]
+        nxt[a], prev[b] = b, a
+        for j in (a, b):
+            current[j] = removable(j)
+            if current[j] is not None:
+                heapq.heappush(heap, (current[j], j))
+    return p[np.asarray(alive)]
 
 
 def _output_rooms(s: _Set) -> list[Room]:

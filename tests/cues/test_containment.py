@@ -220,3 +220,16 @@ def test_a_plugin_cannot_close_or_replace_standard_output(capsys: pytest.Capture
     assert outcome.ok and outcome.output == "mine\n"
     print("still here")
     assert capsys.readouterr().out == "still here\n"
+
+
+def test_differences_find_a_change_deep_in_an_extra_and_ignore_nans(lab: Document):
+    """Containers are compared in C first (the common case: nothing changed); a change
+    below still gets its path, and a NaN copied is no change."""
+    lab.extra["survey"] = {"runs": [[1, 0.5, 2.0], [2, float("nan"), 3.0]], "by": "A"}
+    snap = snapshot(lab)
+    assert snap.extra["survey"] is not lab.extra["survey"]
+    assert differences(lab, snap) == []
+    snap.extra["survey"]["runs"][1][2] = 3.5
+    assert differences(lab, snap) == ["extra.survey.runs[1][2]: 3.0 -> 3.5"]
+    snap.extra["survey"]["by"] = "B"
+    assert differences(lab, snap, limit=5)[1] == "extra.survey.by: 'A' -> 'B'"
