@@ -15,8 +15,8 @@ peak resident memory (``wait4``'s ``ru_maxrss``); ``--repeat N`` runs each stage
 times and keeps the fastest (a shared machine only ever makes a run slower). Prints a
 markdown table (wall time, CPU time, peak memory) and, per stage, the log-log slope of
 CPU time against the number of landmarks (1 is linear, 2 quadratic), over all sizes
-and over the last step alone; a stage past ``--stage-timeout`` seconds, or failing, is
-shown as stopped. Standard error has each run as it ends, with the machine's load
+and over the last step alone; a stage past ``--stage-timeout`` seconds is shown as
+stopped, one that floored refuses (exit 2: a raster past its pixel limit) as refused. Standard error has each run as it ends, with the machine's load
 average (1 minute) when it started.
 """
 
@@ -120,10 +120,11 @@ LOAD = "import sys; from floored.io.native import load_document; load_document(s
 """The load stage: parse and validate the document, nothing else."""
 
 
-def run(args: list[str], timeout: float) -> tuple[float, float, float]:
-    """Wall seconds, peak memory (MB) and CPU seconds (user + system) of one floored
-    command in its own process (``args[0] == "-c"``: a Python snippet instead); NaN
-    seconds when it was stopped at ``timeout`` or failed."""
+def run(args: list[str], timeout: float) -> tuple[float, float, float, str]:
+    """Wall seconds, peak memory (MB), CPU seconds (user + system) of one floored command
+    in its own process (``args[0] == "-c"``: a Python snippet instead), and what became
+    of it when it did not finish: NaN seconds and "stopped" at ``timeout``, "refused"
+    for exit 2 (a limit, such as the raster size), "failed, exit N" otherwise."""
     what = "load" if args[0] == "-c" else " ".join(args[:1] + args[-2:])
     print(f"    load average {os.getloadavg()[0]:.1f}: {what}", file=sys.stderr, flush=True)
     start = time.perf_counter()
@@ -139,17 +140,18 @@ def run(args: list[str], timeout: float) -> tuple[float, float, float]:
         if time.perf_counter() > deadline:
             proc.kill()
             _, status, usage = os.wait4(proc.pid, 0)
-            return float("nan"), usage.ru_maxrss / 1024.0, float("nan")
+            return float("nan"), usage.ru_maxrss / 1024.0, float("nan"), "stopped"
         time.sleep(0.05)
     seconds = time.perf_counter() - start
     code = os.waitstatus_to_exitcode(status)
     if code not in (0, 3):  # shown as stopped; the other stages go on
         print(f"floored {' '.join(args)} exited {code}", file=sys.stderr, flush=True)
-        return float("nan"), usage.ru_maxrss / 1024.0, float("nan")
-    return seconds, usage.ru_maxrss / 1024.0, usage.ru_utime + usage.ru_stime
+        note = "refused (exit 2)" if code == 2 else f"failed, exit {code}"
+        return float("nan"), usage.ru_maxrss / 1024.0, float("nan"), note
+    return seconds, usage.ru_maxrss / 1024.0, usage.ru_utime + usage.ru_stime, ""
 
 
-def best_of(args: list[str], timeout: float, repeat: int) -> tuple[float, float, float]:
+def best_of(args: list[str], timeout: float, repeat: int) -> tuple[float, float, float, str]:
     """:func:`run` ``repeat`` times: the fastest run (by wall time; stopped runs last)."""
     runs = [run(args, timeout) for _ in range(max(1, repeat))]
     return min(runs, key=lambda r: r[0] if np.isfinite(r[0]) else np.inf)
@@ -182,7 +184,7 @@ def measure(src: Path, tmp: str, tag: str, timeout: float, truth: bool, repeat: 
     ``repeat`` runs each."""
     limits = ["--max-extent", "100000"]
     opt = Path(tmp, f"{tag}-opt.floored.json")
-    out: dict[str, tuple[float, float, float]] = {}
+    out: dict[str, tuple[float, float, float, str]] = {}
     out["load"] = best_of(["-c", LOAD, str(src)], timeout, repeat)
     print(f"  {tag}: load {out['load'][0]:.1f} s", file=sys.stderr, flush=True)
     # A cue time limit far beyond the stage's: the default 120 s stops the walls cue of
@@ -204,14 +206,16 @@ def measure(src: Path, tmp: str, tag: str, timeout: float, truth: bool, repeat: 
     return out
 
 
-def _table(sizes: list[int], rows: dict[str, list[tuple[float, float, float]]], head: str) -> None:
+def _table(
+    sizes: list[int], rows: dict[str, list[tuple[float, float, float, str]]], head: str
+) -> None:
     print(f"| stage | {head} | slope | slope, last step |")
     print("|---|" + "---|" * len(sizes) + "---|---|")
     for s in STAGES:
         if not rows.get(s):
             continue
         # The slopes are of CPU time: on a shared machine wall time also counts the others.
-        secs = np.array([c for _, _, c in rows[s]])
+        secs = np.array([c for _, _, c, _ in rows[s]])
         ok = np.isfinite(secs)
         slope = last = float("nan")
         if ok.sum() > 1:
@@ -221,8 +225,8 @@ def _table(sizes: list[int], rows: dict[str, list[tuple[float, float, float]]], 
         if len(sizes) > 1 and ok[-1] and ok[-2]:
             last = np.log(secs[-1] / secs[-2]) / np.log(sizes[-1] / sizes[-2])
         cells = " | ".join(
-            (f"{t:.1f} s ({c:.1f} s CPU), {m:.0f} MB" if np.isfinite(t) else f"stopped, {m:.0f} MB")
-            for t, m, c in rows[s]
+            (f"{t:.1f} s ({c:.1f} s CPU), {m:.0f} MB" if np.isfinite(t) else f"{note}, {m:.0f} MB")
+            for t, m, c, note in rows[s]
         )
         fmt = lambda v: f"{v:.2f}" if np.isfinite(v) else "-"  # noqa: E731
         print(f"| {s} | {cells} | {fmt(slope)} | {fmt(last)} |", flush=True)
@@ -240,7 +244,7 @@ def main() -> None:
     args = parser.parse_args()
     tile = json.loads((ROOT / "resources" / "lab.floored.json").read_text())
     counts = [int(t) for t in args.tiles.split(",") if t]
-    table: dict[str, list[tuple[float, float, float]]] = {s: [] for s in STAGES}
+    table: dict[str, list[tuple[float, float, float, str]]] = {s: [] for s in STAGES}
     sizes = []
     keep = contextlib.nullcontext(args.keep) if args.keep else tempfile.TemporaryDirectory()
     with keep as tmp:

@@ -32,6 +32,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import sparse
 from scipy.optimize import least_squares
+from threadpoolctl import threadpool_limits
 
 from floored.adjust.constraints import Angle, Constraint, HallwayStraight, WallLine
 from floored.adjust.deformation import Binding, bind_along, bind_nearest, stack, warp_points
@@ -72,6 +73,12 @@ SOLVE_TOL = 1e-8
 a fifth of the iterations of 1e-10 for the same cost."""
 LOSS_SCALE = 3.0
 """Residuals within 3 standard deviations count in full (soft-L1 beyond)."""
+BLAS_THREADS = 1
+"""BLAS threads during the solve. Its BLAS work is vector operations of the sparse
+trust-region steps (norms and dots of 10^5 numbers), which a second thread does not
+speed up, and on a machine whose cores are busy each call waited for one: a norm took
+5.0 ms with two OpenBLAS threads and 0.13 ms with one, at load 8 (14.6 s of the
+5,016-landmark floor's profile). threadpoolctl sets it for the solve only."""
 
 
 @dataclass
@@ -479,7 +486,7 @@ def solve(
             rho_cols = np.where(on_h, H0 + 4 * hk + 1, F0 + 2 * fk + 1)
             put(r1, rho_cols, np.full(n_l, -1.0 / sw))
             if on_h.any():
-                put(r1[on_h], H0 + 4 * hk[on_h] + 2, -0.5 * wl_side_a[on_h] / sw)
+                put(r1[on_h], H0 + 4 * hk[on_h] + 2, -0.5 * wl_side_a[on_h] / sw[on_h])
             row += n_l
             put((row + np.arange(n_l))[:, None], a_col(k_nodes), k_w / sr)
             put(row + np.arange(n_l), theta_cols, np.full(n_l, -1.0 / sr))
@@ -501,19 +508,20 @@ def solve(
         x0[H0 + 2 : F0 : 4] = w0
     result = None
     if n_vars and len(fun(x0)):
-        result = least_squares(
-            fun,
-            x0,
-            jac=jac,
-            method="trf",
-            loss="soft_l1",
-            f_scale=LOSS_SCALE,
-            x_scale="jac",
-            xtol=SOLVE_TOL,
-            ftol=SOLVE_TOL,
-            gtol=SOLVE_TOL,
-            max_nfev=200,
-        )
+        with threadpool_limits(limits=BLAS_THREADS, user_api="blas"):
+            result = least_squares(
+                fun,
+                x0,
+                jac=jac,
+                method="trf",
+                loss="soft_l1",
+                f_scale=LOSS_SCALE,
+                x_scale="jac",
+                xtol=SOLVE_TOL,
+                ftol=SOLVE_TOL,
+                gtol=SOLVE_TOL,
+                max_nfev=200,
+            )
         x = result.x
     else:
         x = x0
