@@ -50,18 +50,22 @@ def per_process(paths: list[Path], outdir: Path, parallel: int) -> float:
     """Seconds for one ``floored optimize`` process per floor, ``parallel`` at a time."""
     outdir.mkdir(parents=True, exist_ok=True)
 
-    def one(path: Path) -> int:
+    def one(path: Path) -> tuple[int, str]:
         out = outdir / path.name
-        done = subprocess.run(floored("optimize", str(path), "-o", str(out)), capture_output=True)
-        return done.returncode
+        done = subprocess.run(
+            floored("optimize", str(path), "-o", str(out)), capture_output=True, text=True
+        )
+        return done.returncode, (done.stderr.strip() or done.stdout.strip())[-300:]
 
     start = time.perf_counter()
     with ThreadPoolExecutor(parallel) as pool:
         codes = list(pool.map(one, paths))
     seconds = time.perf_counter() - start
-    bad = [c for c in codes if c != 0]
-    if bad:
-        raise SystemExit(f"{len(bad)} optimize runs failed (exit {bad[0]})")
+    # A floor that fails is named with its error and the timing goes on: one bad floor
+    # must not hide the others' figures (it is a finding, to fix in floored).
+    for path, (code, text) in zip(paths, codes, strict=True):
+        if code != 0:
+            print(f"{path.name}: floored optimize exited {code}: {text}", file=sys.stderr)
     return seconds
 
 
