@@ -9,53 +9,51 @@ that reach into a box about a place. Every part left out lies wholly outside the
 so any geometry inside the box meets the result exactly as it meets the whole area.
 
 A connected building's hallways are one part, as large as the floor. Where a part that
-the box reaches has more than ``BIG_PART_VERTICES`` vertices and the pieces the area
-is the union of are given (the plan's hallway rectangles and walked strips), the box
-gets the union of the pieces that reach into it instead: the same area inside the box,
-with the vertices of a few hallways, not of the floor's. Unions are remembered by the
-pieces they join, since neighbouring rooms reach the same hallways.
+the box reaches has more than ``BIG_PART_VERTICES`` vertices, the box gets the area
+clipped to it (``shapely.clip_by_rect``: a rectangle clipping, linear in the area's
+vertices, in C): inside the box the very same edges as the whole area, with the
+vertices of a few hallways. A clipping that GEOS does
+not make valid falls back to the whole area. (A union of the hallway pieces near the
+place, tried first, is the same area only to 1e-4 m2: its snap-rounding noded the
+pieces differently, which moved a few rooms of the simulated grids.)
 """
 
 from __future__ import annotations
-
-from collections.abc import Sequence
 
 import numpy as np
 import shapely
 from shapely.geometry import Polygon, box
 from shapely.geometry.base import BaseGeometry
 
-from floored.geometry import polygon_parts, union
+from floored.geometry import polygon_parts
 
 BIG_PART_VERTICES = 256
-"""A part with more vertices than this is cut down to the pieces near each place (the
+"""A part with more vertices than this is clipped to the box about each place (the
 bundled lab's hallway area has 17; a connected building of 200 hallways thousands)."""
 
 
 class NearbyArea:
     """An area's parts in an STRtree, to take the parts near a place."""
 
-    def __init__(self, area: BaseGeometry, pieces: Sequence[BaseGeometry] | None = None):
+    def __init__(self, area: BaseGeometry):
         self.area = area
         self.parts = np.array(polygon_parts(area), dtype=object)
         self.tree = shapely.STRtree(self.parts) if len(self.parts) else None
         sizes = shapely.get_num_coordinates(self.parts) if len(self.parts) else np.zeros(0)
         self.big = set(np.flatnonzero(sizes > BIG_PART_VERTICES).tolist())
-        self.pieces = np.array([p for p in pieces or () if not p.is_empty], dtype=object)
-        self.piece_tree = shapely.STRtree(self.pieces) if self.big and len(self.pieces) else None
-        self._joined: dict[tuple[int, ...], BaseGeometry] = {}
 
     def around(self, xy: np.ndarray, radius: float) -> BaseGeometry:
         """The parts of the area that reach into the square of half side ``radius``
         about ``xy`` (the area itself when that is all of them; empty when none), or
-        the union of its pieces there when one of those parts is big."""
+        the area clipped to the square when one of those parts is big."""
         if self.tree is None:
             return Polygon()
         x, y = float(xy[0]), float(xy[1])
         square = box(x - radius, y - radius, x + radius, y + radius)
         hits = np.sort(self.tree.query(square))
-        if self.piece_tree is not None and any(int(h) in self.big for h in hits):
-            return self._pieces_in(square)
+        if self.big and any(int(h) in self.big for h in hits):
+            clipped = shapely.clip_by_rect(self.area, *square.bounds)
+            return clipped if clipped.is_valid else self.area
         if len(hits) == len(self.parts):
             return self.area
         if len(hits) == 0:
@@ -63,11 +61,3 @@ class NearbyArea:
         if len(hits) == 1:
             return self.parts[hits[0]]
         return shapely.multipolygons(list(self.parts[hits]))
-
-    def _pieces_in(self, square: Polygon) -> BaseGeometry:
-        """The union of the pieces that reach into ``square`` (remembered)."""
-        assert self.piece_tree is not None
-        key = tuple(np.sort(self.piece_tree.query(square)).tolist())
-        if key not in self._joined:
-            self._joined[key] = union(self.pieces[list(key)]) if key else Polygon()
-        return self._joined[key]

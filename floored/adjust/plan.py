@@ -504,11 +504,9 @@ def _rooms(
     landmarks: list[LandmarkEstimate],
     constraints: list[Constraint],
     hallways: shapely.Geometry,
-    pieces: list[shapely.Geometry] | None = None,
 ) -> tuple[list[Room], dict[str, np.ndarray]]:
     """Every room with a walk: its accepted shape, or its walked outline, at its door;
-    and the doors moved onto the hallways' edge (:func:`door_on_edge`). ``pieces``: the
-    polygons ``hallways`` is the union of (:class:`NearbyArea`)."""
+    and the doors moved onto the hallways' edge (:func:`door_on_edge`)."""
     est = {e.id: e for e in landmarks}
     shapes = {c.room: c for c in constraints if isinstance(c, RoomShape)}
     walks = room_walks(doc)
@@ -516,7 +514,7 @@ def _rooms(
     tries: list[tuple] = []
     moved_doors: dict[str, np.ndarray] = {}
     shapely.prepare(hallways)
-    nearby = NearbyArea(hallways, pieces)
+    nearby = NearbyArea(hallways)
     for room_id in sorted(walks):
         t = walks[room_id]
         door = est.get(t.door or "")
@@ -546,7 +544,7 @@ def _rooms(
         if room is not None:
             rooms.append(room)
             tries.append((room_id, c, pts, door, turn, moved_doors.get(door.id, here)))
-    return _entries(rooms, tries, hallways, moved_doors, pieces), moved_doors
+    return _entries(rooms, tries, hallways, moved_doors), moved_doors
 
 
 def _room_reach(c: RoomShape | None, pts: np.ndarray) -> float:
@@ -568,11 +566,7 @@ def _room_reach(c: RoomShape | None, pts: np.ndarray) -> float:
 
 
 def _entries(
-    rooms: list[Room],
-    tries: list[tuple],
-    hallways: shapely.Geometry,
-    moved_doors: dict,
-    pieces: list[shapely.Geometry] | None = None,
+    rooms: list[Room], tries: list[tuple], hallways: shapely.Geometry, moved_doors: dict
 ) -> list[Room]:
     """The second try for every room placed with no way in (it lies across a hallway
     from its door, or its door is off the hallways: :func:`door_to_hallway`): placed
@@ -583,7 +577,7 @@ def _entries(
     out and cost 0.7 points of whole-map F)."""
     polys = [room_polygon(r) for r in rooms]
     tree = shapely.STRtree(polys)
-    nearby = NearbyArea(hallways, pieces)
+    nearby = NearbyArea(hallways)
     for k, (room_id, c, pts, door, turn, here) in enumerate(tries):
         # The hallways this room can reach (see _rooms).
         halls = nearby.around(np.array([door.x, door.y]), _room_reach(c, pts))
@@ -681,9 +675,8 @@ def build_plan(
         walls.append(
             Wall(f"W{e.id}", (float(a[0]), float(a[1])), (float(b[0]), float(b[1])), [e.id])
         )
-    hall_pieces = [ring_polygon(h.polygon, h.holes) for h in hallways]
-    hall_area = union(hall_pieces)
-    rooms, moved_doors = _rooms(doc, net, sol, landmarks, constraints, hall_area, hall_pieces)
+    hall_area = union(ring_polygon(h.polygon, h.holes) for h in hallways)
+    rooms, moved_doors = _rooms(doc, net, sol, landmarks, constraints, hall_area)
     for e in landmarks:
         if e.id in moved_doors:
             e.x, e.y = float(moved_doors[e.id][0]), float(moved_doors[e.id][1])

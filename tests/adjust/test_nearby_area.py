@@ -1,12 +1,12 @@
 """NearbyArea: inside its box, what it returns is the whole area, whether the area is
-many small parts or one connected part as large as the floor (then cut down to the
-hallway pieces near the place)."""
+many small parts or one connected part as large as the floor (then clipped to the
+box)."""
 
 from __future__ import annotations
 
 import numpy as np
 import shapely
-from shapely.geometry import box
+from shapely.geometry import Polygon, box
 
 from floored.adjust.nearby import BIG_PART_VERTICES, NearbyArea
 from floored.geometry import union
@@ -29,21 +29,25 @@ def test_around_is_the_whole_area_inside_its_box_and_small() -> None:
     area = union(pieces)
     assert len(shapely.get_parts(area)) == 1
     assert shapely.get_num_coordinates(area) > BIG_PART_VERTICES
-    nearby = NearbyArea(area, pieces)
+    nearby = NearbyArea(area)
     rng = np.random.default_rng(3)
     for xy in rng.uniform(0, 230, (40, 2)):
         r = float(rng.uniform(3, 15))
         square = box(xy[0] - r, xy[1] - r, xy[0] + r, xy[1] + r)
         near = nearby.around(xy, r)
         inside, whole = near.intersection(square), area.intersection(square)
-        assert inside.symmetric_difference(whole).area < 1e-6
+        assert inside.symmetric_difference(whole).area < 1e-9
         assert shapely.get_num_coordinates(near) < shapely.get_num_coordinates(area) / 4
-    assert nearby.around(np.array([115.0, 115.0]), 5.0) is nearby.around(
-        np.array([115.2, 115.1]), 5.0
-    )  # the same pieces: the union is remembered
+        # The area's own vertices inside the box, not new ones (a room's geometry there
+        # meets the same edges as it meets the whole area).
+        own = {tuple(c) for c in shapely.get_coordinates(area)}
+        strictly = Polygon(square.buffer(-1e-6).exterior)
+        for c in shapely.get_coordinates(near):
+            if strictly.contains(shapely.Point(c)):
+                assert tuple(c) in own
 
 
-def test_without_pieces_a_big_part_is_returned_whole() -> None:
-    pieces = _connected_grid(12)
-    area = union(pieces)
+def test_small_parts_are_returned_whole() -> None:
+    area = union(_connected_grid(3))
+    assert shapely.get_num_coordinates(area) <= 256
     assert NearbyArea(area).around(np.array([10.0, 10.0]), 5.0) is area
