@@ -15,6 +15,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+from floor_set import add_floor_options
 
 from floored.cli import _parse_sets
 from floored.evaluate import Evaluation, evaluate_map
@@ -140,9 +141,7 @@ def _paper_row(paper: dict) -> str:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--seeds", type=int, default=5)
-    parser.add_argument("--particles", type=int, default=500)
-    parser.add_argument("--buildings", default=",".join(BUILDINGS))
+    add_floor_options(parser, workers=False)
     parser.add_argument(
         "--set",
         action="append",

@@ -27,6 +27,7 @@ import dataclasses
 from multiprocessing import Pool
 
 import numpy as np
+from floor_set import add_floor_options, floor_jobs
 
 from floored.io.native import parse_document
 from floored.mapping import build_uncorrected_map
@@ -100,18 +101,10 @@ def parse_noise(text: str) -> dict[str, float]:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--seeds", type=int, default=5)
-    ap.add_argument("--particles", type=int, default=500)
-    ap.add_argument("--buildings", default=",".join(BUILDINGS))
+    add_floor_options(ap)
     ap.add_argument("--noise", default="", help="simulator noise fields, e.g. pdr_scale_sd=0")
-    ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args()
-    noise = parse_noise(args.noise)
-    jobs = [
-        (b, s, args.particles, noise)
-        for b in args.buildings.split(",")
-        for s in range(1, args.seeds + 1)
-    ]
+    jobs = floor_jobs(args, parse_noise(args.noise))
     with Pool(args.workers) as pool:
         rows = sorted(pool.map(one, jobs), key=lambda r: (list(BUILDINGS).index(r[0]), r[1]))
     title = f"noise {args.noise}" if args.noise else "default noise"

@@ -28,6 +28,7 @@ import argparse
 from multiprocessing import Pool
 
 import numpy as np
+from floor_set import add_floor_options, floor_jobs
 
 from floored.adjust.network import NetworkParams, build_network, rdp_indices, walk_runs
 from floored.io.native import parse_document
@@ -98,14 +99,9 @@ def one(job: tuple[str, int, int]) -> tuple[str, int, dict[str, float]]:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--seeds", type=int, default=5)
-    ap.add_argument("--particles", type=int, default=500)
-    ap.add_argument("--buildings", default=",".join(BUILDINGS))
-    ap.add_argument("--workers", type=int, default=2)
+    add_floor_options(ap)
     args = ap.parse_args()
-    jobs = [
-        (b, s, args.particles) for b in args.buildings.split(",") for s in range(1, args.seeds + 1)
-    ]
+    jobs = floor_jobs(args)
     with Pool(args.workers) as pool:
         rows = pool.map(one, jobs)
     print(f"## Frame error of estimators from the input, degrees ({len(rows)} floors)\n")

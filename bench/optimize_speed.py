@@ -22,16 +22,23 @@ ROOT = Path(__file__).resolve().parent.parent
 
 
 def grid_floor(n_landmarks: int, n_samples: int, seed: int = 0) -> dict:
-    """A grid of hallways holding about ``n_landmarks`` landmarks."""
+    """A grid of hallways holding about ``n_landmarks`` landmarks, with its truth: the
+    hallways (2.5 m wide, one along every walk, over the walk's length) and each
+    landmark's place before the noise (``bench/scale.py`` evaluates it)."""
     rng = np.random.default_rng(seed)
     spacing, half, step = 20.0, 1.25, 4.0
     per_hallway = 2 * int(spacing * 5 / step)  # both walls of a 100 m hallway
     n_lines = max(2, int(np.ceil(n_landmarks / per_hallway / 2)))
     length = spacing * n_lines
-    landmarks, traces = [], []
+    landmarks, traces, truth_landmarks, hallways = [], [], [], []
     for axis in (0, 1):
         for k in range(n_lines):
             c = k * spacing
+            lo, hi = -half, length - 2.0 + half  # the walk's first and last steps
+            ring = [[lo, c - half], [hi, c - half], [hi, c + half], [lo, c + half]]
+            hallways.append(
+                {"id": f"H{axis}-{k}", "polygon": [r[::-1] for r in ring] if axis else ring}
+            )
             pts = np.array([[s, c] if axis == 0 else [c, s] for s in np.arange(0, length, 2.0)])
             traces.append(
                 {
@@ -46,6 +53,9 @@ def grid_floor(n_landmarks: int, n_samples: int, seed: int = 0) -> dict:
                         break
                     x, y = (s, c + side) if axis == 0 else (c + side, s)
                     phi = 0.0 if axis == 0 else np.pi / 2
+                    truth_landmarks.append(
+                        {"id": f"L{len(landmarks)}", "x": float(x), "y": float(y), "phi": phi}
+                    )
                     landmarks.append(
                         {
                             "id": f"L{len(landmarks)}",
@@ -67,6 +77,7 @@ def grid_floor(n_landmarks: int, n_samples: int, seed: int = 0) -> dict:
         "name": "grid",
         "landmarks": landmarks,
         "traces": traces,
+        "truth": {"landmarks": truth_landmarks, "hallways": hallways, "rooms": []},
     }
 
 

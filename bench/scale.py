@@ -7,7 +7,7 @@ walks with their rooms), side by side, with their truth, so that every stage has
 realistic work: hallways, walls, corners, rooms, traces; 209 tiles is the 5,016 x 500
 floor of issue 12. ``--grid N x S`` adds the many-landmarks document:
 ``bench/optimize_speed.py``'s grid of straight hallways with N landmarks of S samples
-each (no rooms), with a truth made here from the grid's own geometry (its hallways and
+each (no rooms), with the truth that ``grid_floor`` lays out with it (its hallways and
 the landmarks' places before the noise), so it is evaluated too. Each stage is one
 process (loading the document, ``floored optimize``, ``floored evaluate``, and the
 DXF, GeoJSON, PNG plan, PNG occupancy and SVG exports), measured for wall time and
@@ -84,36 +84,6 @@ def tiled(doc: dict, k: int) -> dict:
     out["truth"] = truth
     out.pop("map", None)
     return out
-
-
-def grid_truth(doc: dict, n_landmarks: int) -> dict:
-    """The truth of ``bench/optimize_speed.py``'s grid: its hallways (2.5 m wide, one
-    along every walk, over the grid's length) and each landmark's place before the
-    noise, laid out as ``grid_floor`` lays them out (the same spacing, step and order)."""
-    spacing, half, step = 20.0, 1.25, 4.0
-    per_hallway = 2 * int(spacing * 5 / step)
-    n_lines = max(2, int(np.ceil(n_landmarks / per_hallway / 2)))
-    length = spacing * n_lines
-    landmarks, hallways = [], []
-    for axis in (0, 1):
-        for k in range(n_lines):
-            c = k * spacing
-            lo, hi = -half, length - 2.0 + half  # the walk's first and last steps
-            ring = [[lo, c - half], [hi, c - half], [hi, c + half], [lo, c + half]]
-            if axis == 1:
-                ring = [[y, x] for x, y in ring]
-            hallways.append({"id": f"H{axis}-{k}", "polygon": ring})
-            for s_ in np.arange(step / 2, length, step):
-                for side in (-half, half):
-                    if len(landmarks) >= n_landmarks:
-                        break
-                    x, y = (s_, c + side) if axis == 0 else (c + side, s_)
-                    phi = 0.0 if axis == 0 else np.pi / 2
-                    landmarks.append(
-                        {"id": f"L{len(landmarks)}", "x": float(x), "y": float(y), "phi": phi}
-                    )
-    assert [lm["id"] for lm in landmarks] == [lm["id"] for lm in doc["landmarks"]]
-    return {"landmarks": landmarks, "hallways": hallways, "rooms": []}
 
 
 LOAD = "import sys; from floored.io.native import load_document; load_document(sys.argv[1])"
@@ -273,7 +243,6 @@ def main() -> None:
             n, samples = (int(v) for v in args.grid.split("x"))
             src = Path(tmp, "grid.floored.json")
             doc = grid_floor(n, samples)
-            doc["truth"] = grid_truth(doc, n)
             src.write_text(json.dumps(doc))
             n_real = len(doc["landmarks"])
             del doc

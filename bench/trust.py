@@ -18,6 +18,7 @@ from multiprocessing import Pool
 
 import numpy as np
 from error_budget import procrustes
+from floor_set import add_floor_options, floor_jobs
 from scipy.stats import spearmanr
 
 from floored.io.native import parse_document
@@ -53,14 +54,9 @@ def one(job: tuple[str, int, int]) -> np.ndarray:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--seeds", type=int, default=5)
-    ap.add_argument("--particles", type=int, default=500)
-    ap.add_argument("--buildings", default=",".join(BUILDINGS))
-    ap.add_argument("--workers", type=int, default=2)
+    add_floor_options(ap)
     args = ap.parse_args()
-    jobs = [
-        (b, s, args.particles) for b in args.buildings.split(",") for s in range(1, args.seeds + 1)
-    ]
+    jobs = floor_jobs(args)
     with Pool(args.workers) as pool:
         rows = np.vstack(pool.map(one, jobs))
     print(f"## Standard errors against actual errors ({len(jobs)} floors, {len(rows)} landmarks)\n")

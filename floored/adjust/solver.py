@@ -32,7 +32,6 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import sparse
 from scipy.optimize import least_squares
-from threadpoolctl import threadpool_limits
 
 from floored.adjust.constraints import Angle, Constraint, HallwayStraight, WallLine
 from floored.adjust.deformation import Binding, bind_along, bind_nearest, stack, warp_points
@@ -508,6 +507,8 @@ def solve(
         x0[H0 + 2 : F0 : 4] = w0
     result = None
     if n_vars and len(fun(x0)):
+        from threadpoolctl import threadpool_limits  # 20 ms of imports: only when solving
+
         with threadpool_limits(limits=BLAS_THREADS, user_api="blas"):
             result = least_squares(
                 fun,
