@@ -199,10 +199,9 @@ def _trace_coverage(
     """
     from floored.adjust.plan import plan_traces
 
-    in_plan = plan_traces(doc, plan)
-    pairs = [
-        (t, p) for t, p in zip(doc.traces, in_plan, strict=True) if t.kind == "hallway" and len(p)
-    ]
+    walks = [t for t in doc.traces if t.kind == "hallway"]
+    in_plan = plan_traces(doc, plan, kind="hallway")
+    pairs = [(t, p) for t, p in zip(walks, in_plan, strict=True) if len(p)]
     traces = [t for t, _ in pairs]
     if not traces:
         return 1.0

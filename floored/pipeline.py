@@ -19,7 +19,6 @@ cue.
 from __future__ import annotations
 
 import dataclasses
-import json
 import math
 import statistics
 import time
@@ -462,15 +461,17 @@ def _check_commit(doc: Document, work: Document) -> None:
     problem = plan_problem(work.map)
     if problem is not None:
         raise _Refused(problem)
+    from floored.io.native import json_bytes
+
     try:
-        json.dumps(work.extra, allow_nan=False)
+        json_bytes(work.extra)
     except (TypeError, ValueError) as exc:
         raise _Refused(f"the review record is not JSON: {exc}") from exc
 
 
 def plan_problem(plan: object) -> str | None:
     """Why ``plan`` is not a floor plan floored can save and open again, or None."""
-    from floored.io.native import _map, map_to_dict
+    from floored.io.native import _map, json_bytes, map_to_dict
 
     if plan is None:
         return None
@@ -479,7 +480,7 @@ def plan_problem(plan: object) -> str | None:
     try:
         data = map_to_dict(plan)
         _map(data, "map")
-        json.dumps(data, allow_nan=False)
+        json_bytes(data)
     except InputError as exc:
         return f"the plan would not read back: {exc}"
     except Exception as exc:  # noqa: BLE001 - a plan that cannot even be written
@@ -535,9 +536,27 @@ def _accept_part(
     if len(part) == 1:
         run.declined.append(f"{part[0].key}: {worse}")
         return before
+    suspects = _suspects(part, after, before)
+    if 0 < len(suspects) < len(part):
+        # The rest first, as one step, then the few suspects, halved as needed: one
+        # row of 418 that made an overlap cost 19 plans of a 5,000-landmark floor when
+        # halving blindly (2.5 minutes), and 3 this way.
+        rest = [p for p in part if p not in suspects]
+        before = _accept_part(doc, history, rest, run, before)
+        return _accept_part(doc, history, suspects, run, before)
     half = len(part) // 2
     before = _accept_part(doc, history, part[:half], run, before)
     return _accept_part(doc, history, part[half:], run, before)
+
+
+def _suspects(part: list[Proposal], after: Checks, before: Checks) -> list[Proposal]:
+    """The proposals of ``part`` that touch an object named by a problem that ``after``
+    has and ``before`` had not (a room of a new overlap, say), in ``part``'s order.
+    Empty when no problem names what the proposals touch (a hallway parted by a wall
+    proposal names hallways, not landmarks); then the caller halves blindly."""
+    known = {(p.code, p.objects) for p in before.problems}
+    named = {o for p in after.problems if (p.code, p.objects) not in known for o in p.objects}
+    return [p for p in part if named.intersection(p.objects)]
 
 
 def _checked(doc: Document, check_plan: Any) -> Checks:

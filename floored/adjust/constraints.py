@@ -8,7 +8,7 @@ never of the order they were accepted in.
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 HALLWAY_SIDES = ((-1, "R"), (1, "L"))
@@ -113,8 +113,17 @@ _KINDS: dict[str, type] = {
 
 
 def to_json(c: Constraint) -> dict[str, Any]:
-    """The JSON form of a constraint (tuples become lists)."""
-    return asdict(c)
+    """The JSON form of a constraint (tuples become lists). Written out rather than
+    ``dataclasses.asdict``, which deep-copies every value: the review record is stored
+    after each accept, and on a 5,000-landmark floor asdict took 7 s of an optimise."""
+    return {f.name: _plain(getattr(c, f.name)) for f in fields(c)}
+
+
+def _plain(value: Any) -> Any:
+    """``value`` with its tuples (nested ones too) as lists."""
+    if isinstance(value, tuple):
+        return [_plain(v) for v in value]
+    return value
 
 
 def from_json(data: dict[str, Any]) -> Constraint:

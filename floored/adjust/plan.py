@@ -27,7 +27,7 @@ from shapely.geometry import LineString, Point, Polygon
 from shapely.ops import nearest_points
 
 from floored.adjust.constraints import HALLWAY_SIDES, Angle, Constraint, RoomShape, hallway_wall_id
-from floored.adjust.deformation import bind_nearest, stack, warp_points
+from floored.adjust.deformation import Binding, bind_nearest, stack, warp_points
 from floored.adjust.nearby import NearbyArea
 from floored.adjust.network import HallwayNetwork
 from floored.adjust.room_rows import with_room_rows
@@ -37,6 +37,7 @@ from floored.geometry import exterior_ring, polygon_parts, ring_polygon, room_po
 from floored.mapping.uncorrected import SIMPLIFY, best_estimates, room_walks
 from floored.model import Corner, Document, FloorMap, Hallway, LandmarkEstimate, Room, Wall
 from floored.structure.lines import angle_diff_pi
+from floored.structure.room_set import ArrangedRooms, arrange_rooms
 from floored.structure.rooms import DOOR_REACH_M, entered, place_room
 from floored.structure.shapes import ShapeFit
 
@@ -91,6 +92,23 @@ def warp_free_points(sol: Solution, net: HallwayNetwork, points: np.ndarray) -> 
     return warp_points(b, points, net.nodes, sol.rotation, sol.translation)[0]
 
 
+def walk_binding(doc: Document, nodes: np.ndarray, points: np.ndarray) -> Binding:
+    """The binding of the document's walk points to the graph's nodes, remembered on
+    the document: every plan of an optimise warps the same walks through the same
+    nodes (only the node transforms change), and binding a million points took a
+    third of a second each time. Keyed by the bytes of both, so an edited walk or
+    another graph binds again."""
+    nodes = np.ascontiguousarray(nodes, dtype=np.float64)
+    points = np.ascontiguousarray(points, dtype=np.float64)
+    key = (nodes.shape, points.shape, hash(nodes.tobytes()), hash(points.tobytes()))
+    cache: dict = doc.__dict__.setdefault("_walk_bindings", {})
+    if key not in cache:
+        if len(cache) >= 4:  # hallway walks, all walks, and an edit or two
+            cache.pop(next(iter(cache)))
+        cache[key] = bind_nearest(nodes, points)
+    return cache[key]
+
+
 def warped_walks(doc: Document, net: HallwayNetwork, sol: Solution) -> dict[int, np.ndarray]:
     """Every hallway walk (by its index in the document's traces) through the warp, all
     in one binding (one k-d tree of the nodes, not one per walk: that was quadratic on
@@ -99,7 +117,12 @@ def warped_walks(doc: Document, net: HallwayNetwork, sol: Solution) -> dict[int,
     if not keys:
         return {}
     pts = [np.asarray(doc.traces[k].points, dtype=np.float64) for k in keys]
-    moved = warp_free_points(sol, net, np.vstack(pts))
+    allpts = np.vstack(pts)
+    if len(net.nodes) == 0:
+        moved = allpts
+    else:
+        binding = walk_binding(doc, net.nodes, allpts)
+        moved = warp_points(binding, allpts, net.nodes, sol.rotation, sol.translation)[0]
     cuts = np.cumsum([len(p) for p in pts])[:-1]
     return dict(zip(keys, np.split(moved, cuts), strict=True))
 
@@ -168,24 +191,26 @@ def shifted(points: np.ndarray, keys: list[tuple[int, float, float]] | None) -> 
     )
 
 
-def plan_traces(doc: Document, plan: FloorMap) -> list[np.ndarray]:
+def plan_traces(doc: Document, plan: FloorMap, kind: str | None = None) -> list[np.ndarray]:
     """The document's traces in the plan's frame (warped by its adjustment, and each walk
-    moved onto the hallways it walks, if any)."""
+    moved onto the hallways it walks, if any); with ``kind``, only the traces of that
+    kind, in document order."""
     adj = plan.extra.get("adjustment") if plan is not None else None
-    traces = [np.asarray(t.points, dtype=np.float64) for t in doc.traces]
+    chosen = [t for t in doc.traces if kind is None or t.kind == kind]
+    traces = [np.asarray(t.points, dtype=np.float64).reshape(-1, 2) for t in chosen]
     if not isinstance(adj, dict) or not adj.get("nodes"):
         return traces
     nodes = np.asarray(adj["nodes"], dtype=np.float64).reshape(-1, 2)
     rot = np.asarray(adj["rotation"], dtype=np.float64)
     tr = np.asarray(adj["translation"], dtype=np.float64).reshape(-1, 2)
-    if len(nodes) != len(rot) or len(nodes) != len(tr) or not traces:
+    if len(nodes) == 0 or len(nodes) != len(rot) or len(nodes) != len(tr) or not traces:
         return traces
-    allpts = np.vstack(traces) if traces else np.zeros((0, 2))
-    moved = warp_points(bind_nearest(nodes, allpts), allpts, nodes, rot, tr)[0]
+    allpts = np.vstack(traces)
+    moved = warp_points(walk_binding(doc, nodes, allpts), allpts, nodes, rot, tr)[0]
     walks = adj.get("walk_shifts")
     walks = walks if isinstance(walks, dict) else {}
     out, k = [], 0
-    for t, trace in zip(traces, doc.traces, strict=True):
+    for t, trace in zip(traces, chosen, strict=True):
         keys = walks.get(trace.id)
         try:
             out.append(shifted(moved[k : k + len(t)], keys if isinstance(keys, list) else None))
@@ -654,6 +679,44 @@ def _solved_parts(
     return fresh.landmarks, walks, fresh.hallways, fresh.walls
 
 
+def _hallway_area(sol: Solution, hallways: list[Hallway]) -> shapely.Geometry:
+    """The union of the solved hallways (remembered with the solution, like the
+    hallways themselves; shapely geometries are immutable, so it is shared)."""
+    area = sol.__dict__.get("_hallway_area")
+    if area is None:
+        area = union(ring_polygon(h.polygon, h.holes) for h in hallways)
+        sol.__dict__["_hallway_area"] = area
+    return area
+
+
+def _arranged_rooms(
+    doc: Document,
+    net: HallwayNetwork,
+    sol: Solution,
+    landmarks: list[LandmarkEstimate],
+    constraints: list[Constraint],
+    hall_area: shapely.Geometry,
+) -> tuple[ArrangedRooms, dict[str, np.ndarray]]:
+    """The rooms placed at their doors and arranged as a set (before any room rows), and
+    the doors moved onto the hallways' edge. They depend on the solve and the accepted
+    room shapes alone, so they are remembered with the solution for the last set of
+    shapes: accepting room rows (placed on the plan) reuses the solve, and so these
+    (four seconds of every plan on a floor of 5,000 landmarks, where the guarded accept
+    of the rows made four plans). Returned as copies the caller may change."""
+    key = frozenset(c for c in constraints if isinstance(c, RoomShape))
+    cached = sol.__dict__.get("_arranged_rooms")
+    if cached is None or cached[0] != key:
+        rooms, moved_doors = _rooms(doc, net, sol, landmarks, constraints, hall_area)
+        doors = {e.id: (e.x, e.y) for e in landmarks}
+        doors.update({k: (float(v[0]), float(v[1])) for k, v in moved_doors.items()})
+        cached = (key, arrange_rooms(rooms, hall_area, doors=doors), moved_doors)
+        sol.__dict__["_arranged_rooms"] = cached
+    _, arranged, moved_doors = cached
+    rooms = FloorMap(rooms=arranged.rooms).clone().rooms
+    copy = ArrangedRooms(rooms, list(arranged.issues), list(arranged.shared_walls))
+    return copy, {k: v.copy() for k, v in moved_doors.items()}
+
+
 def build_plan(
     doc: Document,
     net: HallwayNetwork,
@@ -661,8 +724,6 @@ def build_plan(
     constraints: list[Constraint],
 ) -> tuple[FloorMap, list[str]]:
     """The plan of a solved adjustment, and sentences about rooms left out or trimmed."""
-    from floored.structure.room_set import arrange_rooms
-
     landmarks, walks, hallways, walls = _solved_parts(doc, net, sol)
     held = {lid for w in walls for lid in w.landmarks}
     for e in landmarks:  # a landmark on no solved wall keeps a stub of its own wall
@@ -675,13 +736,12 @@ def build_plan(
         walls.append(
             Wall(f"W{e.id}", (float(a[0]), float(a[1])), (float(b[0]), float(b[1])), [e.id])
         )
-    hall_area = union(ring_polygon(h.polygon, h.holes) for h in hallways)
-    rooms, moved_doors = _rooms(doc, net, sol, landmarks, constraints, hall_area)
+    hall_area = _hallway_area(sol, hallways)
+    arranged, moved_doors = _arranged_rooms(doc, net, sol, landmarks, constraints, hall_area)
     for e in landmarks:
         if e.id in moved_doors:
             e.x, e.y = float(moved_doors[e.id][0]), float(moved_doors[e.id][1])
     doors = {e.id: (e.x, e.y) for e in landmarks}
-    arranged = arrange_rooms(rooms, hall_area, doors=doors)
     arranged = with_room_rows(arranged, constraints, sol.hallways, hall_area, doors)
     _doors_onto_rooms(landmarks, arranged.rooms, hall_area)
     plan = FloorMap(

@@ -490,33 +490,42 @@ def _check_references(doc: Document) -> None:
 # ---------------------------------------------------------------- writing
 
 
-def _ring_out(polygon: np.ndarray) -> list[list[float]]:
-    return np.asarray(polygon, dtype=np.float64).tolist()
+def _array_out(values: np.ndarray, arrays: bool) -> Any:
+    """Numbers for the JSON object: nested lists, or with ``arrays`` a contiguous float
+    array, which :func:`json_bytes` writes without making a Python float of every
+    number (the writer's form; the lists are the object that callers compare)."""
+    out = np.ascontiguousarray(values, dtype=np.float64)
+    return out if arrays else out.tolist()
 
 
-def document_to_dict(doc: Document) -> dict[str, Any]:
-    """The JSON object for ``doc``, unknown keys included."""
+def _ring_out(polygon: np.ndarray, arrays: bool = False) -> Any:
+    return _array_out(polygon, arrays)
+
+
+def document_to_dict(doc: Document, arrays: bool = False) -> dict[str, Any]:
+    """The JSON object for ``doc``, unknown keys included (``arrays``: see
+    :func:`_array_out`)."""
     out: dict[str, Any] = {"format": FORMAT_NAME, "version": FORMAT_VERSION, "units": "m"}
     if doc.name is not None:
         out["name"] = doc.name
     if doc.georef is not None:
         out["georef"] = dict(doc.georef)
-    out["landmarks"] = [_landmark_out(lm) for lm in doc.landmarks]
-    out["traces"] = [_trace_out(t) for t in doc.traces]
+    out["landmarks"] = [_landmark_out(lm, arrays) for lm in doc.landmarks]
+    out["traces"] = [_trace_out(t, arrays) for t in doc.traces]
     if doc.map is not None:
-        out["map"] = map_to_dict(doc.map)
+        out["map"] = map_to_dict(doc.map, arrays)
     if doc.truth is not None:
-        out["truth"] = truth_to_dict(doc.truth)
+        out["truth"] = truth_to_dict(doc.truth, arrays)
     for key, value in doc.extra.items():
         out.setdefault(key, value)
     return out
 
 
-def _landmark_out(lm: Landmark) -> dict[str, Any]:
+def _landmark_out(lm: Landmark, arrays: bool) -> dict[str, Any]:
     out: dict[str, Any] = {"id": lm.id, "kind": lm.kind}
     if lm.room is not None:
         out["room"] = lm.room
-    samples = {k: getattr(lm.samples, k).tolist() for k in SAMPLE_FIELDS}
+    samples = {k: _array_out(getattr(lm.samples, k), arrays) for k in SAMPLE_FIELDS}
     extra = dict(lm.extra)
     samples.update(extra.pop("samples", {}))
     out["samples"] = samples
@@ -524,23 +533,27 @@ def _landmark_out(lm: Landmark) -> dict[str, Any]:
     return out
 
 
-def _trace_out(t: Trace) -> dict[str, Any]:
+def _trace_out(t: Trace, arrays: bool) -> dict[str, Any]:
     out: dict[str, Any] = {"id": t.id, "kind": t.kind}
     if t.room is not None:
         out["room"] = t.room
     if t.door is not None:
         out["door"] = t.door
-    out["points"] = t.points.tolist()
+    out["points"] = _array_out(t.points, arrays)
     if t.t is not None:
-        out["t"] = t.t.tolist()
+        out["t"] = _array_out(t.t, arrays)
     out.update(t.extra)
     return out
 
 
-def _hallway_out(h: Hallway) -> dict[str, Any]:
-    out: dict[str, Any] = {"id": h.id, "polygon": _ring_out(h.polygon), "walls": list(h.walls)}
+def _hallway_out(h: Hallway, arrays: bool) -> dict[str, Any]:
+    out: dict[str, Any] = {
+        "id": h.id,
+        "polygon": _ring_out(h.polygon, arrays),
+        "walls": list(h.walls),
+    }
     if h.holes:
-        out["holes"] = [_ring_out(hole) for hole in h.holes]
+        out["holes"] = [_ring_out(hole, arrays) for hole in h.holes]
     if h.axis is not None:
         out["axis"] = [list(h.axis[0]), list(h.axis[1])]
     if h.width is not None:
@@ -548,11 +561,15 @@ def _hallway_out(h: Hallway) -> dict[str, Any]:
     return {**out, **h.extra}
 
 
-def map_to_dict(m: FloorMap) -> dict[str, Any]:
+def map_to_dict(m: FloorMap, arrays: bool = False) -> dict[str, Any]:
     """The JSON object of a floor plan (floored's own design; see README)."""
     rooms = []
     for r in m.rooms:
-        room: dict[str, Any] = {"id": r.id, "shape": r.shape, "polygon": _ring_out(r.polygon)}
+        room: dict[str, Any] = {
+            "id": r.id,
+            "shape": r.shape,
+            "polygon": _ring_out(r.polygon, arrays),
+        }
         if r.door is not None:
             room["door"] = r.door
         if r.circle is not None:
@@ -564,7 +581,7 @@ def map_to_dict(m: FloorMap) -> dict[str, Any]:
             {"id": w.id, "a": list(w.a), "b": list(w.b), "landmarks": list(w.landmarks), **w.extra}
             for w in m.walls
         ],
-        "hallways": [_hallway_out(h) for h in m.hallways],
+        "hallways": [_hallway_out(h, arrays) for h in m.hallways],
         "rooms": rooms,
         "landmarks": [
             {"id": e.id, "x": e.x, "y": e.y, "phi": e.phi, **e.extra} for e in m.landmarks
@@ -585,11 +602,11 @@ def map_to_dict(m: FloorMap) -> dict[str, Any]:
     }
 
 
-def truth_to_dict(t: Truth) -> dict[str, Any]:
+def truth_to_dict(t: Truth, arrays: bool = False) -> dict[str, Any]:
     """The JSON object of a ground truth."""
 
     def area(a: TruthArea) -> dict[str, Any]:
-        out: dict[str, Any] = {"id": a.id, "polygon": _ring_out(a.polygon)}
+        out: dict[str, Any] = {"id": a.id, "polygon": _ring_out(a.polygon, arrays)}
         if a.door is not None:
             out["door"] = a.door
         if a.shape is not None:
@@ -613,12 +630,95 @@ def dumps_document(doc: Document) -> bytes:
     string that is not valid Unicode): a bug upstream, since loading refuses both.
     """
     try:
-        text = json.dumps(
-            document_to_dict(doc), ensure_ascii=False, separators=(",", ":"), allow_nan=False
-        )
-        return text.encode("utf-8") + b"\n"
+        return json_bytes(document_to_dict(doc, arrays=True))
     except (ValueError, TypeError, UnicodeEncodeError) as exc:
         raise OutputError(f"the document cannot be written as JSON: {exc}") from None
+
+
+def json_bytes(data: Any) -> bytes:
+    """``data`` (numpy arrays included) as compact UTF-8 JSON text with a final newline,
+    as ``json.dumps(..., allow_nan=False)`` would write it, and raising as it would:
+    ValueError for a NaN or an infinity (naming where), UnicodeEncodeError for a lone
+    surrogate, TypeError for what JSON cannot hold.
+
+    orjson writes it, ten times as fast on a large floor (0.6 s instead of 6.5 s for a
+    170 MB document), after a check for numbers that are not finite, since orjson
+    writes those as ``null`` without a word. What orjson refuses (a lone surrogate, a
+    key that is not a string, an integer beyond 64 bits) the standard library writes
+    or refuses as before."""
+    where = non_finite_at(data)
+    if where is not None:
+        raise ValueError(f"{where} is not a finite number")
+    try:
+        return orjson.dumps(data, option=orjson.OPT_SERIALIZE_NUMPY | orjson.OPT_APPEND_NEWLINE)
+    except TypeError:  # orjson.JSONEncodeError is one
+        text = json.dumps(
+            data,
+            ensure_ascii=False,
+            separators=(",", ":"),
+            allow_nan=False,
+            default=_listed,
+        )
+        return text.encode("utf-8") + b"\n"
+
+
+def _listed(value: Any) -> Any:
+    """numpy values for the standard library's writer (its ``default`` hook)."""
+    if isinstance(value, np.ndarray | np.generic):
+        return value.tolist()
+    raise TypeError(f"Object of type {type(value).__name__} is not JSON serializable")
+
+
+def non_finite_at(data: Any) -> str | None:
+    """The JSON path of the first NaN or infinity in ``data`` (dicts, lists, tuples,
+    numbers, numpy arrays), or None. Arrays are checked whole, in C; paths are only
+    made once there is something to find."""
+    if not _any_non_finite(data):
+        return None
+    stack: list[tuple[Any, str]] = [(data, "")]
+    while stack:
+        value, path = stack.pop()
+        if not _any_non_finite(value):
+            continue
+        if isinstance(value, float | np.floating | np.ndarray) and np.ndim(value) == 0:
+            return path or "the value"
+        if isinstance(value, dict):
+            stack.extend((v, f"{path}.{k}" if path else str(k)) for k, v in value.items())
+        elif isinstance(value, list | tuple):
+            stack.extend((v, f"{path}[{i}]") for i, v in enumerate(value))
+        else:
+            bad = int(np.flatnonzero(~np.isfinite(value).reshape(-1))[0])
+            return path + "".join(f"[{int(i)}]" for i in np.unravel_index(bad, value.shape))
+    return None
+
+
+def _any_non_finite(data: Any) -> bool:
+    """Whether ``data`` holds a NaN or an infinity anywhere."""
+    isfinite = math.isfinite
+    stack = [data]
+    while stack:
+        value = stack.pop()
+        kind = type(value)
+        if kind is float:
+            if not isfinite(value):
+                return True
+        elif kind is dict:
+            stack.extend(value.values())
+        elif kind is list or kind is tuple:
+            stack.extend(value)
+        elif kind is str or kind is int or kind is bool or value is None:
+            continue
+        elif isinstance(value, np.ndarray):
+            if value.dtype.kind in "fc" and not np.isfinite(value).all():
+                return True
+        elif isinstance(value, float | np.floating):
+            if not isfinite(value):
+                return True
+        elif isinstance(value, dict):
+            stack.extend(value.values())
+        elif isinstance(value, list | tuple):
+            stack.extend(value)
+    return False
 
 
 def checked_document_bytes(doc: Document) -> bytes:

@@ -197,3 +197,21 @@ def test_the_extent_along_the_hallway_is_not_widened_by_a_small_turn() -> None:
     s0, s1 = along_extent(st)
     assert s1 - s0 == pytest.approx(8.0, abs=0.05)
     assert st[:, 0].max() - st[:, 0].min() > 8.4  # its projection is
+
+
+def test_plans_from_the_remembered_arrangement_equal_fresh_ones() -> None:
+    from floored.io.native import map_to_dict
+
+    doc = _optimized()
+    base = accepted_constraints(doc)
+    rows = [_row(doc, 6.4), _row(doc, 5.0, key="t:row2")]
+    # Room rows reuse the solve, and with it the arranged rooms (kept on the solution).
+    remembered = [map_to_dict(solve_document(doc, base + [r]).plan) for r in rows]
+    again = map_to_dict(solve_document(doc, base + [rows[0]]).plan)
+    fresh = []
+    for r in rows:
+        doc.__dict__.pop("_solutions", None)  # nothing remembered: solved and placed anew
+        fresh.append(map_to_dict(solve_document(doc, base + [r]).plan))
+    assert remembered == fresh
+    assert again == remembered[0]
+    assert remembered[0] != remembered[1]
