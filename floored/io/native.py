@@ -95,7 +95,7 @@ def loads_document(raw: bytes | str) -> Document:
     if isinstance(raw, bytes):
         data = fast_json(raw)
         if data is not None:
-            return parse_document(data)
+            return parse_document(data, text_checked=True)
         try:
             text = raw.decode("utf-8")
         except UnicodeDecodeError as exc:
@@ -112,8 +112,14 @@ def loads_document(raw: bytes | str) -> Document:
     return parse_document(data)
 
 
-def parse_document(data: Any) -> Document:
-    """Build a Document from parsed JSON, validating it against FORMAT.md."""
+def parse_document(data: Any, text_checked: bool = False) -> Document:
+    """Build a Document from parsed JSON, validating it against FORMAT.md.
+
+    ``text_checked``: ``data`` comes from orjson, which refuses NaN, infinities and
+    lone surrogates, so the walk through every kept unknown value for those
+    (:func:`_check_kept_values`, a second of a 5,000-landmark floor's read-back) is
+    skipped. Anything else (the standard library's reader, a dict made in Python) is
+    walked."""
     top = jr.obj(data, "")
     if jr.required(top, "format", "") != FORMAT_NAME:
         raise InputError(f"expected the string {FORMAT_NAME!r}", where="format")
@@ -155,7 +161,8 @@ def parse_document(data: Any) -> Document:
         extra=jr.extra(top, TOP_KEYS),
     )
     _check_references(doc)
-    _check_kept_values(doc)
+    if not text_checked:
+        _check_kept_values(doc)
     return doc
 
 
