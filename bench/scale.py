@@ -1,23 +1,28 @@
 """How floored's costs grow with the floor: the bundled lab tiled into larger floors.
 
-Run: ``python bench/scale.py [--tiles 1,4,16,64,209] [--grid 20000x100] [--repeat 2]``
-(``--tiles ''`` or ``--grid ''`` leaves either out, so that one size can be measured
-alone). Each floor is k copies of the simulated lab (24 landmarks x 500 samples, 26
-walks with their rooms), side by side, with their truth, so that every stage has
-realistic work: hallways, walls, corners, rooms, traces; 209 tiles is the 5,016 x 500
-floor of issue 12. ``--grid N x S`` adds the many-landmarks document:
+Run: ``python bench/scale.py [--tiles 1,4,16,64,209] [--grid 5000x100,20000x100]
+[--repeat 2]`` (``--tiles ''`` or ``--grid ''`` leaves either out, so that one size can
+be measured alone). Each floor is k copies of the simulated lab (24 landmarks x 500
+samples, 26 walks with their rooms), side by side, with their truth, so that every stage
+has realistic work: hallways, walls, corners, rooms, traces; 209 tiles is the 5,016 x
+500 floor of issue 12. ``--grid N x S,...`` adds the many-landmarks documents:
 ``bench/optimize_speed.py``'s grid of straight hallways with N landmarks of S samples
 each (no rooms), with the truth that ``grid_floor`` lays out with it (its hallways and
-the landmarks' places before the noise), so it is evaluated too. Each stage is one
-process (loading the document, ``floored optimize``, ``floored evaluate``, and the
-DXF, GeoJSON, PNG plan, PNG occupancy and SVG exports), measured for wall time and
-peak resident memory (``wait4``'s ``ru_maxrss``); ``--repeat N`` runs each stage N
-times and keeps the fastest (a shared machine only ever makes a run slower). Prints a
-markdown table (wall time, CPU time, peak memory) and, per stage, the log-log slope of
-CPU time against the number of landmarks (1 is linear, 2 quadratic), over all sizes
+the landmarks' places before the noise), so it is evaluated too. The grid is square
+and its hallways run its whole width, so its walks, hallway area and blocks grow as
+N squared (the 20,000-landmark grid is 4 km wide, with 40,000 blocks): its table's
+slopes are against the walk points.
+
+Each stage is one process (loading the document, ``floored optimize``, ``floored
+evaluate``, and the DXF, GeoJSON, PNG plan, PNG occupancy and SVG exports), measured for
+wall time and peak resident memory (``wait4``'s ``ru_maxrss``); ``--repeat N`` runs each
+stage N times and keeps the fastest (a shared machine only ever makes a run slower).
+Prints a markdown table (wall time, CPU time, peak memory) and, per stage, the log-log
+slope of CPU time against the floor's size (1 is linear, 2 quadratic), over all sizes
 and over the last step alone; a stage past ``--stage-timeout`` seconds is shown as
-stopped, one that floored refuses (exit 2: a raster past its pixel limit) as refused. Standard error has each run as it ends, with the machine's load
-average (1 minute) when it started.
+stopped, one that floored refuses (exit 2: a raster past its pixel limit) as refused.
+Standard error has each run as it ends, with the machine's load average (1 minute)
+when it started.
 """
 
 from __future__ import annotations
@@ -206,7 +211,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--tiles", default="1,4,16,64,209")
     parser.add_argument(
-        "--grid", default="20000x100", help="landmarks x samples of the grid ('' for none)"
+        "--grid",
+        default="5000x100,20000x100",
+        help="landmarks x samples of each grid, comma-separated ('' for none)",
     )
     parser.add_argument("--stage-timeout", type=float, default=1800.0, metavar="SECONDS")
     parser.add_argument("--repeat", type=int, default=1, help="runs of each stage; the fastest")
@@ -236,19 +243,34 @@ def main() -> None:
             print(f"{k} tiles ({sizes[-1]} landmarks) done", file=sys.stderr, flush=True)
         if counts:
             _table(sizes, table, " | ".join(f"{n} landmarks" for n in sizes))
-        if args.grid:
+        grids = [g for g in args.grid.split(",") if g]
+        if grids:
             sys.path.insert(0, str(ROOT / "bench"))
             from optimize_speed import grid_floor
 
-            n, samples = (int(v) for v in args.grid.split("x"))
-            src = Path(tmp, "grid.floored.json")
-            doc = grid_floor(n, samples)
-            src.write_text(json.dumps(doc))
-            n_real = len(doc["landmarks"])
-            del doc
-            grid = measure(src, tmp, "grid", args.stage_timeout, True, args.repeat)
+            rows: dict[str, list[tuple[float, float, float, str]]] = {s: [] for s in STAGES}
+            walked, heads = [], []
+            for g in grids:
+                n, samples = (int(v) for v in g.split("x"))
+                src = Path(tmp, f"grid{n}.floored.json")
+                doc = grid_floor(n, samples)
+                src.write_text(json.dumps(doc))
+                points = sum(len(t["points"]) for t in doc["traces"])
+                walked.append(points)
+                heads.append(
+                    f"{len(doc['landmarks'])} x {samples}, {len(doc['traces'])} hallways, "
+                    f"{points} walk points"
+                )
+                del doc
+                grid = measure(src, tmp, f"grid{n}", args.stage_timeout, True, args.repeat)
+                for stage, value in grid.items():
+                    rows[stage].append(value)
             print()
-            _table([n_real], {k: [v] for k, v in grid.items()}, f"grid {n_real} x {samples}")
+            # The grid's hallways are as long as the grid is wide, so its walks (and its
+            # hallway network, area and holes) grow as the square of its landmarks: the
+            # slopes are against the walk points, the size that grows fastest.
+            print("Grids (slopes against the walk points):\n")
+            _table(walked, rows, " | ".join(heads))
 
 
 if __name__ == "__main__":

@@ -67,12 +67,39 @@ def load_document(path: str | os.PathLike[str], limits: Limits | None = None) ->
     return doc
 
 
-_DIGITS_ONLY = bytes(ord("0") if chr(i).isdigit() and i < 128 else ord(".") for i in range(256))
-"""A byte table that keeps digits (as "0") and blanks out every other byte."""
-LONG_DIGITS = b"0" * 20
-"""A run of 20 digits: an integer beyond 64 bits, which orjson would read as a float
-(floored's own numbers have at most 17 significant digits, so it never matches them).
-Found with ``bytes.translate``, some five times faster than a regular expression."""
+def _number_classes() -> bytes:
+    """A byte table for ``bytes.translate``: digits become "0", the bytes that continue
+    a number as a float ("." "e" "E") "f", every other byte "s"."""
+    table = bytearray(b"s" * 256)
+    table[ord("0") : ord("9") + 1] = b"0" * 10
+    for c in b".eE":
+        table[c] = ord("f")
+    return bytes(table)
+
+
+_NUMBER_CLASSES = _number_classes()
+LONG_INTEGER = b"s" + b"0" * 19
+"""The start of an integer of 19 digits or more, in the translated text: one that may
+lie beyond 64 bits, which orjson reads as a float (-9223372036854775809 already is).
+Digits after a "." (a fraction: 0.00018929857627027414 has 20) do not match it.
+Found with ``bytes.translate`` and ``bytes.find``, some five times faster than a
+regular expression."""
+
+
+def _may_hold_a_long_integer(raw: bytes) -> bool:
+    """Whether ``raw`` may hold an integer of 19 digits or more (a run that ends as an
+    integer, not in a "." or an exponent). Digits inside strings count too: the
+    standard library then reads the document, which is only slower."""
+    classes = b"s" + raw.translate(_NUMBER_CLASSES)  # "s": a number may start the text
+    at = classes.find(LONG_INTEGER)
+    while at != -1:
+        end = at + len(LONG_INTEGER)
+        while end < len(classes) and classes[end] == ord("0"):  # the run goes on
+            end += 1
+        if end == len(classes) or classes[end] != ord("f"):  # it ends as an integer
+            return True
+        at = classes.find(LONG_INTEGER, end)
+    return False
 
 
 def fast_json(raw: bytes) -> Any:
@@ -82,7 +109,7 @@ def fast_json(raw: bytes) -> Any:
     Both keep the last of duplicate keys, and refuse NaN, infinities and lone
     surrogates (the standard library reads those, and the validation names their JSON
     path)."""
-    if LONG_DIGITS in raw.translate(_DIGITS_ONLY):
+    if _may_hold_a_long_integer(raw):
         return None
     try:
         return orjson.loads(raw)

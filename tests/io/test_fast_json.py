@@ -43,3 +43,27 @@ def test_what_orjson_refuses_the_standard_library_explains(text: str, message: s
     assert fast_json(text.encode()) is None
     with pytest.raises(InputError, match=message):
         loads_document(text.encode())
+
+
+@pytest.mark.parametrize(
+    "number",
+    ["-9223372036854775809", "18446744073709551616", "1234567890123456789012345", "-" + "9" * 30],
+)
+def test_integers_that_orjson_would_read_as_floats_go_to_the_standard_library(number) -> None:
+    for raw in (number, f"[{number}]", f'{{"a":{number}}}', f"[1.5, {number} ]"):
+        assert fast_json(raw.encode()) is None, raw
+    assert loads_document((HEAD + f',"n":{number}}}').encode()).extra["n"] == int(number)
+
+
+@pytest.mark.parametrize(
+    "number",
+    [
+        "0.00018929857627027414",
+        "1.2345678901234567e-300",
+        "12345678901234567890.5",
+        "-1" + "0" * 17,
+    ],
+)
+def test_long_fractions_and_64_bit_integers_stay_with_orjson(number) -> None:
+    raw = f'[{number},{{"x":{number}}}]'.encode()
+    assert fast_json(raw) == json.loads(raw)
