@@ -62,13 +62,7 @@ def wall_runs(
         rings.extend(_rings(geom))
     if not rings:
         return []
-    band = shapely.buffer(
-        shapely.MultiLineString(rings),
-        thickness / 2,
-        cap_style="flat",
-        join_style="mitre",
-        mitre_limit=MITRE_LIMIT,
-    )
+    bands = _bands(rings, thickness / 2)
     lines = [o.line for o in space.openings]
     depths = [o.depth for o in space.openings]
     cuts = list(shapely.buffer(lines, depths, quad_segs=16, cap_style="flat")) if lines else []
@@ -77,8 +71,46 @@ def wall_runs(
         if did not in of_room:
             cuts.append(_entrance(x, y, width, angle, thickness))
     if cuts:
-        band = band.difference(shapely.union_all(cuts))
-    return [p for p in polygon_parts(band) if p.area > 1e-9]
+        bands = _cut(bands, cuts)
+    return [p for band in bands for p in polygon_parts(band) if p.area > 1e-9]
+
+
+def _bands(rings: list[np.ndarray], half: float) -> list[BaseGeometry]:
+    """The band ``2 * half`` wide round every ring, as the union of the bands that
+    touch (each group of touching bands one geometry, the others alone).
+
+    Each ring is buffered alone and only touching bands are joined: the union is that
+    of buffering all rings as one MultiLineString, but GEOS builds that one's polygons
+    by testing every hole against every shell, so a floor of 40,000 blocks took 70 s,
+    quadratic in the rings, where this takes a second."""
+    lines = np.array([shapely.LineString(r) for r in rings], dtype=object)
+    bands = shapely.buffer(
+        lines, half, cap_style="flat", join_style="mitre", mitre_limit=MITRE_LIMIT
+    )
+    return [shapely.union_all(bands[g]) if len(g) > 1 else bands[g[0]] for g in _touching(bands)]
+
+
+def _touching(geoms: np.ndarray) -> list[np.ndarray]:
+    """Indices of ``geoms`` grouped by touch (connected components of intersection)."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    n = len(geoms)
+    i, j = shapely.STRtree(geoms).query(geoms, predicate="intersects")
+    graph = coo_matrix((np.ones(len(i)), (i, j)), shape=(n, n))
+    _, label = connected_components(graph, directed=False)
+    order = np.argsort(label, kind="stable")
+    return np.split(order, np.flatnonzero(np.diff(label[order])) + 1)
+
+
+def _cut(bands: list[BaseGeometry], cuts: list[BaseGeometry]) -> list[BaseGeometry]:
+    """Each band without the cuts (doorways) that reach it."""
+    out = list(bands)
+    cut_i, band_i = shapely.STRtree(bands).query(cuts, predicate="intersects")
+    for b in np.unique(band_i):
+        mine = [cuts[k] for k in cut_i[band_i == b]]
+        out[b] = out[b].difference(shapely.union_all(mine))
+    return out
 
 
 def _rings(geom: BaseGeometry) -> list[np.ndarray]:
