@@ -5,7 +5,9 @@ Run: ``python bench/scale.py [--tiles 1,4,16,64,209] [--grid 5000x100,20000x100]
 be measured alone). Each floor is k copies of the simulated lab (24 landmarks x 500
 samples, 26 walks with their rooms), side by side, with their truth, so that every stage
 has realistic work: hallways, walls, corners, rooms, traces; 209 tiles is the 5,016 x
-500 floor of issue 12. ``--grid N x S,...`` adds the many-landmarks documents:
+500 floor of issue 12. ``--connected`` joins the tiles into one building by walked
+hallways (each main corridor on to the next tile's, each north hallway up to the tile
+above: one hallway network, as a real building has). ``--grid N x S,...`` adds the many-landmarks documents:
 ``bench/optimize_speed.py``'s grid of straight hallways with N landmarks of S samples
 each (no rooms), with the truth that ``grid_floor`` lays out with it (its hallways and
 the landmarks' places before the noise), so it is evaluated too. The grid is square
@@ -48,8 +50,45 @@ def _moved(points: list, dx: float, dy: float) -> list:
     return (np.asarray(points, dtype=float) + (dx, dy)).round(4).tolist()
 
 
-def tiled(doc: dict, k: int) -> dict:
-    """``k`` copies of ``doc`` on a grid, ids suffixed with the copy's number."""
+LINKS = (((80.0, 24.5), (TILE_DX, 24.5)), ((63.25, 48.0), (63.25, TILE_DY + 24.5)))
+"""With ``connected``, the walked hallways that join a lab tile to its neighbours: its
+main corridor (y 23-26 m, x 0-80 m) on to the next tile's, and its north hallway (x
+62-64.5 m, up to y 48 m) on to the main corridor of the tile above."""
+LINK_WIDTH = 2.5
+
+
+def _links(k: int, cols: int, seed: int = 7) -> tuple[list[dict], list[dict]]:
+    """Hallway walks (1 m steps, 0.1 m of noise) and their true hallways joining the
+    tiles of a ``k``-tile floor into one building."""
+    rng = np.random.default_rng(seed)
+    walks, halls = [], []
+    for t in range(k):
+        dx, dy = (t % cols) * TILE_DX, (t // cols) * TILE_DY
+        for n, ((x0, y0), (x1, y1)) in enumerate(LINKS):
+            target = t + 1 if n == 0 else t + cols
+            if target >= k or (n == 0 and target % cols == 0):
+                continue  # no tile there to join
+            a, b = np.array([x0 + dx, y0 + dy]), np.array([x1 + dx, y1 + dy])
+            steps = int(np.ceil(np.hypot(*(b - a))))
+            pts = a + np.linspace(0.0, 1.0, steps + 1)[:, None] * (b - a)
+            walks.append(
+                {
+                    "id": f"link{n}_{t}",
+                    "kind": "hallway",
+                    "points": (pts + rng.normal(0, 0.1, pts.shape)).round(4).tolist(),
+                }
+            )
+            h = LINK_WIDTH / 2
+            across = np.array([0.0, h]) if n == 0 else np.array([h, 0.0])
+            lo, hi = np.minimum(a, b) - across, np.maximum(a, b) + across
+            ring = [[lo[0], lo[1]], [hi[0], lo[1]], [hi[0], hi[1]], [lo[0], hi[1]]]
+            halls.append({"id": f"link{n}_{t}", "polygon": ring})
+    return walks, halls
+
+
+def tiled(doc: dict, k: int, connected: bool = False) -> dict:
+    """``k`` copies of ``doc`` on a grid, ids suffixed with the copy's number; with
+    ``connected``, joined into one building by walked hallways (:data:`LINKS`)."""
     cols = int(np.ceil(np.sqrt(k)))
     out = copy.deepcopy(doc)
     out["landmarks"], out["traces"] = [], []
@@ -86,6 +125,10 @@ def tiled(doc: dict, k: int) -> dict:
                     c["door"] += tag
                 c["polygon"] = _moved(c["polygon"], dx, dy)
                 truth[kind].append(c)
+    if connected:
+        walks, halls = _links(k, cols)
+        out["traces"].extend(walks)
+        truth["hallways"].extend(halls)
     out["truth"] = truth
     out.pop("map", None)
     return out
@@ -218,6 +261,11 @@ def main() -> None:
     parser.add_argument("--stage-timeout", type=float, default=1800.0, metavar="SECONDS")
     parser.add_argument("--repeat", type=int, default=1, help="runs of each stage; the fastest")
     parser.add_argument("--keep", metavar="DIR", help="write the documents here and keep them")
+    parser.add_argument(
+        "--connected",
+        action="store_true",
+        help="join the tiles into one building by walked hallways (see LINKS)",
+    )
     args = parser.parse_args()
     tile = json.loads((ROOT / "resources" / "lab.floored.json").read_text())
     counts = [int(t) for t in args.tiles.split(",") if t]
@@ -227,12 +275,14 @@ def main() -> None:
     with keep as tmp:
         Path(tmp).mkdir(parents=True, exist_ok=True)
         for k in counts:
-            doc = tiled(tile, k)
+            doc = tiled(tile, k, args.connected)
             sizes.append(len(doc["landmarks"]))
-            src = Path(tmp, f"t{k}.floored.json")
+            src = Path(tmp, f"{'c' if args.connected else 't'}{k}.floored.json")
             src.write_text(json.dumps(doc))
             del doc
-            stages = measure(src, tmp, f"t{k}", args.stage_timeout, True, args.repeat)
+            stages = measure(
+                src, tmp, src.name.split(".")[0], args.stage_timeout, True, args.repeat
+            )
             for stage, value in stages.items():
                 table[stage].append(value)
                 print(
