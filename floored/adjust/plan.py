@@ -35,7 +35,16 @@ from floored.adjust.solver import HallwayFit, LandmarkEvidence, Solution
 from floored.adjust.uncertainty import standard_errors
 from floored.geometry import exterior_ring, polygon_parts, ring_polygon, room_polygon, union
 from floored.mapping.uncorrected import SIMPLIFY, best_estimates, room_walks
-from floored.model import Corner, Document, FloorMap, Hallway, LandmarkEstimate, Room, Wall
+from floored.model import (
+    Circle,
+    Corner,
+    Document,
+    FloorMap,
+    Hallway,
+    LandmarkEstimate,
+    Room,
+    Wall,
+)
 from floored.structure.lines import angle_diff_pi
 from floored.structure.room_set import ArrangedRooms, arrange_rooms
 from floored.structure.rooms import DOOR_REACH_M, entered, place_room
@@ -66,6 +75,10 @@ on the roughest simulated floors (grid: up to 3.6 m)."""
 ENTRY_OVERLAP = 0.1
 """A room placed again to give it a way in may overlap the other rooms by this share of
 its area at most (the arrangement then cuts the overlap between them)."""
+ROOM_GAP_M = DOOR_TO_ROOM_M
+"""A room with no way in moves this far at most onto the hallways (see
+:func:`_rooms_onto_hallways`): the door estimates' own error on the roughest simulated
+floors, as for the doors."""
 UNHELD_WALL_M = 1.5
 """A landmark that no solved wall holds (its wall proposal pending, rejected or never
 made) is drawn on a stub of its own wall, at most this long each side: its sampled wall
@@ -627,6 +640,72 @@ def _entries(
     return rooms
 
 
+def _rooms_onto_hallways(
+    landmarks: list[LandmarkEstimate], rooms: list[Room], hallways: shapely.Geometry
+) -> list[Room]:
+    """Every room left with no way in moves straight onto the hallways, its door with
+    it, by at most ``ROOM_GAP_M``: first by the way from its door to the nearest
+    hallway edge (the door then opens onto it), else across the gap between the room
+    and the hallways (its door then moves onto the meeting, :func:`_doors_onto_rooms`).
+    A move is taken only where it costs the room at most ``ENTRY_OVERLAP`` of its area to
+    the hallways and the other rooms (cut off, so rooms still never overlap).
+
+    A door is in the wall between its room and a hallway, so a room a metre or two
+    off the hallways is a room placed at a door estimate that far off (the particle
+    filter's doors are off by up to 3.6 m on the roughest simulated floors), and the
+    gap between them a wall that thick, which no building has. The room keeps its shape
+    and size; only where it lies changes. Measured on the 30 bench floors: 12 rooms were
+    left unreachable before this step."""
+    if hallways.is_empty or not rooms:
+        return rooms
+    est = {e.id: e for e in landmarks}
+    polys = [room_polygon(r) for r in rooms]
+    tree = shapely.STRtree(polys)
+    shapely.prepare(hallways)  # the reach test of every room, against one big area
+    out = list(rooms)
+    moved_ones: list[int] = []  # moved already: the tree has their old places
+    for k, room in enumerate(rooms):
+        door = est.get(room.door or "")
+        poly = polys[k]
+        if door is None or poly.is_empty:
+            continue
+        here = Point(door.x, door.y)
+        if shapely.dwithin(poly, here, DOOR_REACH_M) and shapely.dwithin(
+            hallways, here, DOOR_REACH_M
+        ):
+            continue  # reachable
+        shifts = []
+        if hallways.distance(here) <= ROOM_GAP_M:
+            _, to = nearest_points(here, hallways)
+            shifts.append((to.x - here.x, to.y - here.y, True))
+        gap = poly.distance(hallways)
+        if DOOR_MEET_M < gap <= ROOM_GAP_M:
+            a, b = nearest_points(poly, hallways)
+            shifts.append((b.x - a.x, b.y - a.y, False))
+        for dx, dy, with_door in shifts:
+            moved = shapely.affinity.translate(poly, dx, dy)
+            near = [polys[j] for j in {*tree.query(moved).tolist(), *moved_ones} if j != k]
+            parts = polygon_parts(moved.difference(union([*near, hallways])))
+            if not parts or moved.area - parts[0].area > ENTRY_OVERLAP * moved.area:
+                continue
+            if parts[0].distance(hallways) > DOOR_MEET_M:
+                continue
+            if with_door and parts[0].distance(Point(door.x + dx, door.y + dy)) > DOOR_REACH_M:
+                continue
+            cut = moved.area - parts[0].area > 1e-6
+            circle = room.circle
+            if circle is not None:
+                circle = None if cut else Circle(circle.cx + dx, circle.cy + dy, circle.r)
+            ring = exterior_ring(shapely.geometry.polygon.orient(parts[0], 1.0))
+            out[k] = Room(room.id, ring, room.shape, room.door, circle, dict(room.extra))
+            polys[k] = parts[0]
+            moved_ones.append(k)
+            if with_door:
+                door.x, door.y = door.x + dx, door.y + dy
+            break
+    return out
+
+
 def _doors_onto_rooms(
     landmarks: list[LandmarkEstimate], rooms: list[Room], hallways: shapely.Geometry
 ) -> None:
@@ -743,11 +822,12 @@ def build_plan(
             e.x, e.y = float(moved_doors[e.id][0]), float(moved_doors[e.id][1])
     doors = {e.id: (e.x, e.y) for e in landmarks}
     arranged = with_room_rows(arranged, constraints, sol.hallways, hall_area, doors)
-    _doors_onto_rooms(landmarks, arranged.rooms, hall_area)
+    rooms = _rooms_onto_hallways(landmarks, arranged.rooms, hall_area)
+    _doors_onto_rooms(landmarks, rooms, hall_area)
     plan = FloorMap(
         walls=walls,
         hallways=hallways,
-        rooms=arranged.rooms,
+        rooms=rooms,
         landmarks=landmarks,
         corners=_corners(constraints, sol),
         source="optimized" if constraints else "uncorrected",
