@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from scipy import sparse
-from scipy.optimize import least_squares
+from scipy.optimize import OptimizeResult, least_squares
 
 from floored.adjust.constraints import Angle, Constraint, HallwayStraight, WallLine
 from floored.adjust.deformation import Binding, bind_along, bind_nearest, stack, warp_points
@@ -70,6 +70,10 @@ ARAP_PER_M = 0.01
 SOLVE_TOL = 1e-8
 """Relative tolerances of the solve: below a millimetre on a floor of a kilometre, and
 a fifth of the iterations of 1e-10 for the same cost."""
+MIN_HALLWAY_WIDTH_M = 0.6
+"""The least width the solve gives a straight hallway (a bound of ``least_squares``):
+narrower than anyone walks, so a hallway squeezed against it is a plan the checks
+see as worse (its walks fall outside), never a negative width."""
 LOSS_SCALE = 3.0
 """Residuals within 3 standard deviations count in full (soft-L1 beyond)."""
 BLAS_THREADS = 1
@@ -509,8 +513,8 @@ def solve(
     if n_vars and len(fun(x0)):
         from threadpoolctl import threadpool_limits  # 20 ms of imports: only when solving
 
-        with threadpool_limits(limits=BLAS_THREADS, user_api="blas"):
-            result = least_squares(
+        def run(bounds: tuple) -> OptimizeResult:
+            return least_squares(
                 fun,
                 x0,
                 jac=jac,
@@ -522,7 +526,23 @@ def solve(
                 ftol=SOLVE_TOL,
                 gtol=SOLVE_TOL,
                 max_nfev=200,
+                bounds=bounds,
             )
+
+        with threadpool_limits(limits=BLAS_THREADS, user_api="blas"):
+            result = run((-np.inf, np.inf))
+            widths = result.x[H0 + 2 : F0 : 4]
+            if len(widths) and float(widths.min()) < MIN_HALLWAY_WIDTH_M:
+                # Solved again with the widths bounded below, only where a width fell
+                # short: unbounded, a hallway whose walls' landmarks pull across each
+                # other came out -2.9 m wide (its sides swapped), a plan floored cannot
+                # save, and the whole walls cue was rolled back (a simulated grid, seed
+                # 104, 100 particles). Bounds change the trust region's scaling (and
+                # slowed the bench floors by a tenth), so every other solve is left
+                # unbounded.
+                lower = np.full(n_vars, -np.inf)
+                lower[H0 + 2 : F0 : 4] = np.minimum(MIN_HALLWAY_WIDTH_M, 0.5 * w0)
+                result = run((lower, np.inf))
         x = result.x
     else:
         x = x0
