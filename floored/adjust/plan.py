@@ -644,8 +644,9 @@ def _rooms_onto_hallways(
     landmarks: list[LandmarkEstimate], rooms: list[Room], hallways: shapely.Geometry
 ) -> list[Room]:
     """Every room left with no way in moves straight onto the hallways, its door with
-    it, by at most ``ROOM_GAP_M``: first by the way from its door to the nearest
-    hallway edge (the door then opens onto it), else across the gap between the room
+    it, by at most ``ROOM_GAP_M``: to its door, where the door opens onto a hallway
+    and the room stops short of it; else by the way from its door to the nearest
+    hallway edge (the door then opens onto it); else across the gap between the room
     and the hallways (its door then moves onto the meeting, :func:`_doors_onto_rooms`).
     A move is taken only where it costs the room at most ``ENTRY_OVERLAP`` of its area to
     the hallways and the other rooms (cut off, so rooms still never overlap).
@@ -675,7 +676,12 @@ def _rooms_onto_hallways(
         ):
             continue  # reachable
         shifts = []
-        if hallways.distance(here) <= ROOM_GAP_M:
+        to_hall = hallways.distance(here)
+        if to_hall <= DOOR_REACH_M and poly.distance(here) <= ROOM_GAP_M:
+            # The door opens onto the hallway but its room stops short of it.
+            a, _ = nearest_points(poly, here)
+            shifts.append((here.x - a.x, here.y - a.y, False))
+        elif to_hall <= ROOM_GAP_M:
             _, to = nearest_points(here, hallways)
             shifts.append((to.x - here.x, to.y - here.y, True))
         gap = poly.distance(hallways)
@@ -690,8 +696,10 @@ def _rooms_onto_hallways(
                 continue
             if parts[0].distance(hallways) > DOOR_MEET_M:
                 continue
-            if with_door and parts[0].distance(Point(door.x + dx, door.y + dy)) > DOOR_REACH_M:
-                continue
+            door_at = Point(door.x + dx, door.y + dy) if with_door else here
+            if to_hall <= DOOR_REACH_M or with_door:
+                if parts[0].distance(door_at) > DOOR_REACH_M:
+                    continue
             cut = moved.area - parts[0].area > 1e-6
             circle = room.circle
             if circle is not None:

@@ -61,3 +61,13 @@ def test_a_small_overlap_is_cut_off_so_rooms_never_overlap():
     assert a.intersection(b).area < 1e-9
     assert a.area == pytest.approx(36.0 - 0.25)
     assert a.distance(HALL) < 1e-6
+
+
+def test_a_room_that_stops_short_of_its_door_moves_to_it():
+    room = _room("R1", 5.0, 2.0, 11.0, 9.2)  # 0.8 m short of the corridor
+    door = _door("R1", 8.0, 10.0)  # on the corridor's wall: it stays
+    (moved,) = _rooms_onto_hallways([door], [room], HALL)
+    poly = room_polygon(moved)
+    assert poly.bounds[3] == pytest.approx(10.0)
+    assert poly.area == pytest.approx(6.0 * 7.2)
+    assert (door.x, door.y) == (8.0, 10.0)
