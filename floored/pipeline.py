@@ -541,7 +541,8 @@ def _accept_part(
         # The rest first, as one step, then the few suspects, halved as needed: one
         # row of 418 that made an overlap cost 19 plans of a 5,000-landmark floor when
         # halving blindly (2.5 minutes), and 3 this way.
-        rest = [p for p in part if p not in suspects]
+        taken = {id(p) for p in suspects}
+        rest = [p for p in part if id(p) not in taken]
         before = _accept_part(doc, history, rest, run, before)
         return _accept_part(doc, history, suspects, run, before)
     half = len(part) // 2

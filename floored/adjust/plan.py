@@ -97,14 +97,6 @@ def landmark_evidence(doc: Document) -> dict[str, LandmarkEvidence]:
     return {e.id: LandmarkEvidence(np.array([e.x, e.y]), e.phi) for e in best_estimates(doc)}
 
 
-def warp_free_points(sol: Solution, net: HallwayNetwork, points: np.ndarray) -> np.ndarray:
-    """Points bound to their nearest nodes, warped."""
-    if len(points) == 0 or len(net.nodes) == 0:
-        return np.asarray(points, dtype=np.float64).reshape(-1, 2)
-    b = bind_nearest(net.nodes, points)
-    return warp_points(b, points, net.nodes, sol.rotation, sol.translation)[0]
-
-
 def walk_binding(doc: Document, nodes: np.ndarray, points: np.ndarray) -> Binding:
     """The binding of the document's walk points to the graph's nodes, remembered on
     the document: every plan of an optimise warps the same walks through the same

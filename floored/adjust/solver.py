@@ -71,9 +71,10 @@ SOLVE_TOL = 1e-8
 """Relative tolerances of the solve: below a millimetre on a floor of a kilometre, and
 a fifth of the iterations of 1e-10 for the same cost."""
 MIN_HALLWAY_WIDTH_M = 0.6
-"""The least width the solve gives a straight hallway (a bound of ``least_squares``):
-narrower than anyone walks, so a hallway squeezed against it is a plan the checks
-see as worse (its walks fall outside), never a negative width."""
+"""The least width of a straight hallway: a solve that gives one less is solved again
+with the widths bounded there (``least_squares``' bounds). Narrower than anyone
+walks, so a hallway squeezed against it is a plan the checks see as worse (its walks
+fall outside), never a negative width."""
 LOSS_SCALE = 3.0
 """Residuals within 3 standard deviations count in full (soft-L1 beyond)."""
 BLAS_THREADS = 1
