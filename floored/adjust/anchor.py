@@ -3,7 +3,8 @@
 The solve decides the floor's shape and orientation (the hallway-turn gauge keeps the
 median orientation of the walked hallways). Its place is then the shift that moves
 the landmarks least from where the input put them, with Huber weights (``HUBER_M``), so
-that the landmarks of a hallway the cues had to move far do not drag the floor.
+that the landmarks of a hallway the cues had to move far do not drag the floor; a door
+that its room put on the far wall of its hallway is not counted at all.
 
 Only a shift, not a turn. A rigid fit (turn and shift) was measured too: over the 30
 simulated floors it cut the mean landmark p90 from 3.05 to 2.97 m, but on a floor
@@ -73,12 +74,27 @@ def moved(sol: Solution, net: HallwayNetwork, angle: float, shift: np.ndarray) -
     )
 
 
+def _across(sol: Solution, net: HallwayNetwork, lid: str, xy: np.ndarray) -> bool:
+    """Whether landmark ``lid``'s input place lies across its hallway's walked
+    centreline from the wall it is on: a door that its room put on the far wall
+    (:func:`floored.adjust.assign.assign_landmarks`). Its move across the hallway is
+    that correction, not a sign of where the floor sits, so it is not counted."""
+    wall = sol.walls.get(sol.wall_of.get(lid, ""))
+    if wall is None or wall.segment is None:
+        return False
+    return float(net.segment(wall.segment).offset(xy[None])[0]) * wall.side <= 0
+
+
 def anchored(sol: Solution, net: HallwayNetwork, evidence: dict) -> Solution:
     """``sol`` posed as a whole where its landmarks move least from ``evidence`` (each
     landmark's input place, :func:`floored.adjust.plan.landmark_evidence`)."""
     from floored.adjust.plan import solved_landmarks
 
-    ids = [lid for lid in sol.landmark_binding if lid in evidence]
+    ids = [
+        lid
+        for lid in sol.landmark_binding
+        if lid in evidence and not _across(sol, net, lid, evidence[lid].xy)
+    ]
     if len(ids) < 2:
         return sol
     plan = {e.id: e for e in solved_landmarks(net, sol, ids)}

@@ -4,11 +4,15 @@ and each wall's line voted from all its particle samples (paper IV-A-2).
 - A landmark belongs to the nearest segment whose centreline runs within
   ``ASSIGN_ANGLE_DEG`` of its wall orientation, that passes it within
   ``ASSIGN_OFFSET_M`` across and whose extent reaches it along; its side is the sign
-  of its offset from that centreline. Landmarks that no segment takes are clustered as
+  of its offset from that centreline, except for a door with a room walk: a door is in
+  the wall between its hallway and its room, so its side is the side its room's walk
+  goes to (:func:`room_ways`). Landmarks that no segment takes are clustered as
   the paper does, by DBSCAN on orientation then offset (:mod:`floored.structure
   .clustering`), into free walls (a wall with no walk along it).
 - Both sides of a hallway are voted together (:func:`vote_parallel`), so they come out
-  parallel and the vote gives the width; one side alone is voted by itself.
+  parallel and the vote gives the width; one side alone is voted by itself. A door
+  that its room put on the other side of the centreline from its estimate does not
+  vote: its samples say nothing about where its wall is.
 """
 
 from __future__ import annotations
@@ -30,6 +34,12 @@ ASSIGN_ANGLE_DEG = 20.0
 ASSIGN_OFFSET_M = 4.0
 """A wall within this of a walked centreline (half the widest hallway, 5 m, plus the
 across error of a single landmark, p90 ~2 m in rough inputs) belongs to that hallway."""
+ROOM_SIDE_MIN_M = 1.0
+"""A room walk whose middle lies at least this far across the hallway from its start (the
+door) says which side the door is on. Measured on the 30 simulated floors of the
+accuracy bench: the door estimate's own side was wrong for 73 of 882 doors (the grid's
+11-17 of about 80 each, wing45 seed 2's 5), the room walk's side for none, and only one
+room walk came within 1 m (its door's estimate was on the right side)."""
 ALONG_SLACK_M = 3.0
 """How far beyond a segment's walked extent a landmark may still sit (walks turn back
 before a dead end's wall; a door may sit in the corner)."""
@@ -88,6 +98,7 @@ def assign_landmarks(doc: Document, net: HallwayNetwork) -> dict[str, tuple[str,
     if not net.segments or not doc.landmarks:
         return out
     best = np.array([lm.samples.best()[:3] for lm in doc.landmarks])
+    ways = room_ways(doc)
     reach = [
         s.centreline(ALONG_SLACK_M).buffer(ASSIGN_OFFSET_M + 1e-6, cap_style="flat")
         for s in net.segments
@@ -107,10 +118,38 @@ def assign_landmarks(doc: Document, net: HallwayNetwork) -> dict[str, tuple[str,
         ):
             continue
         if i not in chosen or abs(off) < chosen[i][0]:
-            chosen[i] = (abs(off), j, 1 if off > 0 else -1)
+            side = 1 if off > 0 else -1
+            way = ways.get(doc.landmarks[i].id)
+            if way is not None:
+                across = float(way @ np.array([-np.sin(seg.phi), np.cos(seg.phi)]))
+                if abs(across) >= ROOM_SIDE_MIN_M:
+                    side = 1 if across > 0 else -1
+            chosen[i] = (abs(off), j, side)
     for i, (_, j, side) in chosen.items():
         out[doc.landmarks[i].id] = (net.segments[j].id, side)
     return out
+
+
+def room_ways(doc: Document) -> dict[str, np.ndarray]:
+    """Door id -> the way into its room: from the start of its room walks (the door) to
+    their middle, averaged over the walks. Room walks are placed at their door by that
+    start, so this is where the room goes, whatever the door estimate says."""
+    ways: dict[str, list[np.ndarray]] = {}
+    for t in doc.traces:
+        if t.kind == "room" and t.door is not None and len(t.points) >= 2:
+            pts = np.asarray(t.points, dtype=np.float64)
+            ways.setdefault(t.door, []).append(pts.mean(axis=0) - pts[0])
+    return {k: np.mean(v, axis=0) for k, v in ways.items()}
+
+
+def on_its_side(doc: Document, seg: Segment, ids: list[str], side: int) -> list[str]:
+    """Those of ``ids`` whose best estimate lies on ``side`` of the walked centreline: a
+    door that its room put on the other side has no say in where its wall is."""
+    if not ids:
+        return []
+    best = np.array([doc.landmark(lid).samples.best()[:2] for lid in ids])
+    offs = seg.offset(best)
+    return [lid for lid, o in zip(ids, offs, strict=True) if o * side > 0]
 
 
 def _samples(doc: Document, ids: list[str]) -> tuple[np.ndarray, ...]:
@@ -137,16 +176,17 @@ def hallway_evidence(
         ev = HallwayEvidence(s)
         sides = [(side, by.get((s.id, side), [])) for side in (-1, 1)]
         present = [(side, ids) for side, ids in sides if ids]
+        voters = [on_its_side(doc, s, ids, side) or ids for side, ids in present]
         if len(present) == 2:
-            votes = vote_parallel([_samples(doc, ids) for _, ids in present], s.phi)
+            votes = vote_parallel([_samples(doc, ids) for ids in voters], s.phi)
             for (side, ids), v in zip(present, votes, strict=True):
                 ev.walls.append(SideWall(ids, v, s.id, side))
             d = [float(offsets(*v.line.point(0.0), s.phi)) for v in votes]
             width = abs(d[1] - d[0])
-            ev.width, ev.width_sd, ev.source = width, width_sd(ids for _, ids in present), "walls"
+            ev.width, ev.width_sd, ev.source = width, width_sd(voters), "walls"
         elif present:
             side, ids = present[0]
-            v = vote_line(*_samples(doc, ids), s.phi)
+            v = vote_line(*_samples(doc, voters[0]), s.phi)
             ev.walls.append(SideWall(ids, v, s.id, side))
             # The walls' distance from the walked centreline is about half the width.
             half = abs(float(offsets(*v.line.point(0.0), s.phi)) - float(offsets(*s.centre, s.phi)))

@@ -1,0 +1,116 @@
+"""A door is in the wall between its hallway and its room: when its estimate lies on the
+other side of the walked centreline, its room walk says which wall it is on."""
+
+from __future__ import annotations
+
+import numpy as np
+import shapely
+from adjust_floors import walked_floor
+from golden_floors import room_walk
+
+from floored.adjust.assign import ROOM_SIDE_MIN_M, assign_landmarks, hallway_evidence
+from floored.adjust.network import build_network
+from floored.builtin_cues.rooms import RoomShapes
+from floored.builtin_cues.walls import CollinearWalls
+from floored.checks import check_plan
+from floored.geometry import map_hallway_area, room_polygon
+from floored.io.native import parse_document
+from floored.pipeline import optimize
+from floored.registry import Registry
+
+ROOM = np.array([[20.0, 1.25], [23.0, 1.25], [23.0, 5.25], [17.0, 5.25], [17.0, 1.25]])
+"""A 6 x 4 m room north of a corridor along y = 0 (walls at y = +-1.25), its door at
+(20, 1.25)."""
+
+
+def _registry(*cues):
+    reg = Registry()
+    for c in cues:
+        assert reg.add(c, "test").loaded
+    return reg
+
+
+def _floor(door_y: float | None, *, room_dy: float = 4.0) -> dict:
+    """The corridor, and (unless ``door_y`` is None) the room's door estimated at
+    (20, ``door_y``), its wall orientation right, its room walk started there and
+    reaching ``room_dy`` metres north."""
+    data = walked_floor([((0, 0), (40, 0))])
+    if door_y is None:
+        return data
+    n = 60
+    rng = np.random.default_rng(5)
+    data["landmarks"].append(
+        {
+            "id": "D1",
+            "kind": "door",
+            "room": "R1",
+            "samples": {
+                "x": (20.0 + rng.normal(0, 0.1, n)).tolist(),
+                "y": (door_y + rng.normal(0, 0.1, n)).tolist(),
+                "phi": [0.0] * n,
+                "wl": [1.0] * n,
+                "wr": [1.0] * n,
+                "weight": [1.0] * n,
+            },
+        }
+    )
+    ring = ROOM.copy()
+    ring[2:4, 1] = 1.25 + room_dy
+    walk = room_walk(ring - np.array([0.0, 1.25 - door_y]), seed=4)
+    data["traces"].append(
+        {"id": "TR1", "kind": "room", "room": "R1", "door": "D1", "points": walk.tolist()}
+    )
+    data["truth"]["landmarks"].append({"id": "D1", "x": 20.0, "y": 1.25, "phi": 0.0})
+    data["truth"]["rooms"] = [{"id": "R1", "polygon": ring[[4, 1, 2, 3]].tolist(), "door": "D1"}]
+    return data
+
+
+def test_a_door_estimated_across_the_centreline_takes_its_rooms_side():
+    doc = parse_document(_floor(-0.6))
+    net = build_network(doc)
+    (seg,) = net.segments
+    assert seg.offset(np.array([[20.0, -0.6]]))[0] * seg.offset(np.array([[20.0, 3.0]]))[0] < 0
+    _, side = assign_landmarks(doc, net)["D1"]
+    room_side = 1 if seg.offset(np.array([[20.0, 3.0]]))[0] > 0 else -1
+    assert side == room_side
+    # The door does not vote for its wall: its samples lie beyond the other one.
+    (ev,) = hallway_evidence(doc, net, assign_landmarks(doc, net))
+    (north,) = [w for w in ev.walls if w.side == room_side]
+    assert "D1" in north.landmarks
+    assert abs(ev.width - 2.5) < 0.15
+
+
+def test_a_room_walk_that_barely_leaves_the_centreline_does_not_decide():
+    # A room walk whose middle lies less than ROOM_SIDE_MIN_M across from its start
+    # says nothing: the door keeps the side of its own estimate.
+    doc = parse_document(_floor(-0.6, room_dy=1.2 * ROOM_SIDE_MIN_M))
+    net = build_network(doc)
+    (seg,) = net.segments
+    _, side = assign_landmarks(doc, net)["D1"]
+    assert side == (1 if seg.offset(np.array([[20.0, -0.6]]))[0] > 0 else -1)
+
+
+def test_the_door_is_drawn_on_its_rooms_wall_and_its_room_beyond_it():
+    doc = parse_document(_floor(-0.6))
+    optimize(doc, _registry(CollinearWalls, RoomShapes))
+    (door,) = [e for e in doc.map.landmarks if e.id == "D1"]
+    assert abs(door.y - 1.25) < 0.3 and abs(door.x - 20.0) < 0.3
+    (room,) = doc.map.rooms
+    poly = room_polygon(room)
+    assert poly.centroid.y > 2.0
+    assert poly.intersection(map_hallway_area(doc.map)).area < 1.0
+    assert poly.intersection(shapely.Polygon(ROOM[[4, 1, 2, 3]])).area > 0.7 * 24.0
+    checks = check_plan(doc, doc.map)
+    assert checks.unreachable_rooms == 0, [p.message for p in checks.problems]
+
+
+def test_the_door_across_its_hallway_does_not_pull_the_hallway():
+    plans = []
+    for door_y in (None, -0.6):
+        doc = parse_document(_floor(door_y))
+        optimize(doc, _registry(CollinearWalls))
+        plans.append(map_hallway_area(doc.map))
+    without, with_door = plans
+    assert without.symmetric_difference(with_door).area < 0.02 * without.area
+    assert abs(with_door.bounds[3] - without.bounds[3]) < 0.02
+    assert abs(with_door.bounds[1] - without.bounds[1]) < 0.02
