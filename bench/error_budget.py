@@ -23,11 +23,10 @@ sits, nor where the whole floor sits. ``--noise`` sets simulator noise fields
 from __future__ import annotations
 
 import argparse
-import dataclasses
 from multiprocessing import Pool
 
 import numpy as np
-from floor_set import add_floor_options, floor_jobs
+from floor_set import add_floor_options, floor_jobs, noise_model, parse_noise
 
 from floored.io.native import parse_document
 from floored.mapping import build_uncorrected_map
@@ -35,7 +34,6 @@ from floored.model import FloorMap, Truth
 from floored.pipeline import optimize
 from floored.registry import Registry
 from floored.sim.buildings import BUILDINGS
-from floored.sim.noise import NoiseModel
 from floored.sim.simulate import simulate
 
 PARTS = ("raw", "rigid", "along", "across", "turn")
@@ -80,23 +78,11 @@ def budget(plan: FloorMap, truth: Truth) -> dict[str, float]:
 def one(job: tuple[str, int, int, dict[str, float]]) -> tuple[str, int, dict, dict]:
     """Simulate, optimise and split the errors of one floor."""
     building, seed, particles, noise = job
-    model = dataclasses.replace(NoiseModel(), **noise)
+    model = noise_model(noise)
     doc = parse_document(simulate(BUILDINGS[building](), seed, particles, model))
     before = budget(build_uncorrected_map(doc), doc.truth)
     optimize(doc, Registry.discover())
     return building, seed, before, budget(doc.map, doc.truth)
-
-
-def parse_noise(text: str) -> dict[str, float]:
-    """``a=1,b=2`` to a dict of NoiseModel fields (checked)."""
-    names = {f.name for f in dataclasses.fields(NoiseModel)}
-    out: dict[str, float] = {}
-    for item in filter(None, text.split(",")):
-        key, _, value = item.partition("=")
-        if key not in names:
-            raise SystemExit(f"--noise: unknown field {key!r} (see floored/sim/noise.py)")
-        out[key] = float(value)
-    return out
 
 
 def main() -> None:

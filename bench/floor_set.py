@@ -1,12 +1,35 @@
 """The simulated floors the accuracy studies run on: every building, seeds 1..N, at a
-particle count, spread over worker processes. Shared by ``bench/accuracy.py``,
-``bench/error_budget.py``, ``bench/frame_estimators.py`` and ``bench/trust.py``."""
+particle count, spread over worker processes, and the simulator's noise model as asked
+for. Shared by ``bench/accuracy.py``, ``bench/error_budget.py``,
+``bench/frame_estimators.py``, ``bench/robustness.py`` and ``bench/trust.py``."""
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 
 from floored.sim.buildings import BUILDINGS
+from floored.sim.noise import NoiseModel
+
+ROUGH_FIELDS = (
+    "pdr_scale_sd",
+    "pdr_step_sd",
+    "gyro_bias_sd",
+    "gyro_bias_walk_sd",
+    "gyro_white_sd",
+    "gyro_scale_sd",
+    "turn_error_sd",
+    "turn_outlier_sd",
+    "swing_amp",
+    "sight_pos_sd",
+    "sight_pos_sd_per_m",
+    "sight_phi_sd",
+    "sight_wall_rel_sd",
+    "sight_wall_abs_sd",
+)
+"""The phone's and the sightings' errors (not the filter's own assumptions about them):
+what ``--rough K`` multiplies, to see floors whose noise is not the one the defaults
+were measured on."""
 
 
 def add_floor_options(parser: argparse.ArgumentParser, workers: bool = True) -> None:
@@ -25,3 +48,29 @@ def floor_jobs(args: argparse.Namespace, *extra: object) -> list[tuple]:
         for b in args.buildings.split(",")
         for s in range(1, args.seeds + 1)
     ]
+
+
+def parse_noise(text: str) -> dict[str, float]:
+    """``a=1,b=2`` to a dict of NoiseModel fields (checked)."""
+    names = {f.name for f in dataclasses.fields(NoiseModel)}
+    out: dict[str, float] = {}
+    for item in filter(None, text.split(",")):
+        key, _, value = item.partition("=")
+        if key not in names:
+            raise SystemExit(f"--noise: unknown field {key!r} (see floored/sim/noise.py)")
+        out[key] = float(value)
+    return out
+
+
+def noise_fields(text: str, rough: float = 1.0) -> dict[str, float]:
+    """The NoiseModel fields to set: the ``ROUGH_FIELDS`` times ``rough``, then those
+    named in ``text`` (``a=1,b=2``) as given."""
+    base = NoiseModel()
+    out = {k: rough * getattr(base, k) for k in ROUGH_FIELDS} if rough != 1.0 else {}
+    out.update(parse_noise(text))
+    return out
+
+
+def noise_model(fields: dict[str, float]) -> NoiseModel:
+    """The default noise model with ``fields`` set."""
+    return dataclasses.replace(NoiseModel(), **fields)

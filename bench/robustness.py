@@ -2,14 +2,19 @@
 problem counted.
 
 Run: ``python bench/robustness.py [--seeds 30] [--first 100] [--particles 100]
-[--workers 2]``. Simulates every building of ``floored.sim.buildings`` for seeds
-FIRST..FIRST+SEEDS-1 (rougher inputs at fewer particles), runs the whole pipeline in
-process on each (every loaded cue, its defaults), and counts per building: cues that
-failed or were rolled back (the pipeline contains them, so a crash is a failed cue, and
-the floor is left without that cue's structure), and the plan's own checks afterwards
-(overlapping room pairs, rooms into hallways, unreachable rooms, floors whose hallways
-are in more than one part). Prints a markdown table, then each failure with its floor
-and message. The seeds differ from the accuracy bench's 1-5 on purpose: the sweep looks
+[--rough 1] [--noise FIELD=VALUE,...] [--workers 2]``. Simulates every building of
+``floored.sim.buildings`` for seeds FIRST..FIRST+SEEDS-1 (rougher inputs at fewer
+particles; ``--rough K`` multiplies the phone's and the sightings' errors by K, and
+``--noise`` sets any field of ``floored/sim/noise.py``, for floors whose noise is not
+the one the defaults were measured on), runs the whole pipeline in process on each
+(every loaded cue, its defaults), and counts per building: cues that failed or were
+rolled back (the pipeline contains them, so a crash is a failed cue, and the floor is
+left without that cue's structure), the plan's own checks afterwards (overlapping room
+pairs, rooms into hallways, unreachable rooms, floors whose hallways are in more than
+one part), and against the truth the floors that came out worse than their input
+(landmark p90 up, hallway F down, whole-map F down; by more than ``SAME`` each, the
+figures' own rounding). Prints a markdown table, then each failure with its floor and
+message, then each worse floor with what got worse. The seeds differ from the accuracy bench's 1-5 on purpose: the sweep looks
 for what those floors never show (a corridor seed 163 and a grid seed 104 at 100
 particles each found a solver bug).
 """
@@ -22,22 +27,53 @@ import time
 from collections import defaultdict
 from multiprocessing import Pool
 
+from floor_set import noise_fields, noise_model
 
-def one(job: tuple[str, int, int]) -> dict:
+SAME = {"loc": 0.005, "hall": 0.0005, "map": 0.0005}
+"""Differences below these (m; shares) are the same figure at the tables' rounding."""
+
+
+def _figures(ev) -> dict[str, float]:  # noqa: ANN001 (an Evaluation)
+    return {
+        "loc": ev.location_error_m.p90,
+        "hall": ev.hallway.f_score,
+        "map": ev.whole_map.f_score,
+    }
+
+
+def worse(before: dict[str, float], after: dict[str, float]) -> list[str]:
+    """What got worse from ``before`` to ``after`` (landmark p90 up, F-scores down)."""
+    out = []
+    if after["loc"] > before["loc"] + SAME["loc"]:
+        out.append(f"landmark p90 {before['loc']:.2f} -> {after['loc']:.2f} m")
+    for k, name in (("hall", "hallway F"), ("map", "map F")):
+        if after[k] < before[k] - SAME[k]:
+            out.append(f"{name} {100 * before[k]:.1f} -> {100 * after[k]:.1f}%")
+    return out
+
+
+def one(job: tuple[str, int, int, dict[str, float]]) -> dict:
     """Simulate and optimise one floor; what went wrong with it."""
-    building, seed, particles = job
+    building, seed, particles, noise = job
     from floored.checks import check_plan
+    from floored.evaluate import evaluate_map
     from floored.io.native import parse_document
+    from floored.mapping import build_uncorrected_map
     from floored.pipeline import optimize
     from floored.registry import Registry
     from floored.sim.buildings import BUILDINGS
     from floored.sim.simulate import simulate
 
-    doc = parse_document(simulate(BUILDINGS[building](), seed=seed, n_particles=particles))
+    data = simulate(
+        BUILDINGS[building](), seed=seed, n_particles=particles, noise=noise_model(noise)
+    )
+    doc = parse_document(data)
+    before = _figures(evaluate_map(build_uncorrected_map(doc), doc.truth))
     start = time.perf_counter()
     report = optimize(doc, Registry.discover())
     seconds = time.perf_counter() - start
     checks = check_plan(doc, doc.map)
+    after = _figures(evaluate_map(doc.map, doc.truth))
     return {
         "building": building,
         "seed": seed,
@@ -48,6 +84,9 @@ def one(job: tuple[str, int, int]) -> dict:
         "unreachable": checks.unreachable_rooms,
         "parts": checks.hallway_components,
         "rooms": len(doc.map.rooms) if doc.map is not None else 0,
+        "before": before,
+        "after": after,
+        "worse": worse(before, after),
     }
 
 
@@ -58,10 +97,13 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, default=30)
     parser.add_argument("--first", type=int, default=100)
     parser.add_argument("--particles", type=int, default=100)
+    parser.add_argument("--rough", type=float, default=1.0, help="phone and sighting errors x K")
+    parser.add_argument("--noise", default="", help="simulator noise fields, e.g. pdr_scale_sd=0")
     parser.add_argument("--workers", type=int, default=2)
     args = parser.parse_args()
+    noise = noise_fields(args.noise, args.rough)
     jobs = [
-        (b, s, args.particles)
+        (b, s, args.particles, noise)
         for s in range(args.first, args.first + args.seeds)
         for b in sorted(BUILDINGS)
     ]
@@ -73,9 +115,9 @@ def main() -> None:
     print(
         "| building | floors | failed cues | overlapping room pairs | rooms into hallways "
         "| unreachable rooms (of rooms drawn) | floors with hallways in parts | "
-        "optimise s, mean |"
+        "worse than input (landmark p90 / hallway F / map F) | optimise s, mean |"
     )
-    print("|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|")
     total: dict[str, float] = defaultdict(float)
     for b in sorted(rows):
         rs = rows[b]
@@ -88,23 +130,41 @@ def main() -> None:
             "rooms": sum(r["rooms"] for r in rs),
             "parts": sum(r["parts"] > 1 for r in rs),
             "seconds": sum(r["seconds"] for r in rs),
+            "worse": sum(bool(r["worse"]) for r in rs),
+            "worse_loc": sum(any(w.startswith("landmark") for w in r["worse"]) for r in rs),
+            "worse_hall": sum(any(w.startswith("hallway") for w in r["worse"]) for r in rs),
+            "worse_map": sum(any(w.startswith("map") for w in r["worse"]) for r in rs),
         }
         for k, v in cells.items():
             total[k] += v
         print(
             f"| {b} | {cells['floors']} | {cells['failed']} | {cells['overlaps']} | "
             f"{cells['into']} | {cells['unreachable']} of {cells['rooms']} | {cells['parts']} | "
-            f"{cells['seconds'] / cells['floors']:.2f} |"
+            f"{_worse_cell(cells)} | {cells['seconds'] / cells['floors']:.2f} |"
         )
     print(
         f"| **all** | {int(total['floors'])} | {int(total['failed'])} | {int(total['overlaps'])} "
         f"| {int(total['into'])} | {int(total['unreachable'])} of {int(total['rooms'])} | "
-        f"{int(total['parts'])} | {total['seconds'] / max(total['floors'], 1):.2f} |"
+        f"{int(total['parts'])} | {_worse_cell(total)} | "
+        f"{total['seconds'] / max(total['floors'], 1):.2f} |"
+    )
+    setting = ", ".join(f"{k}={v:g}" for k, v in noise.items()) or "default noise"
+    print(
+        f"\n{args.particles} particles, seeds {args.first}-{args.first + args.seeds - 1}, {setting}"
     )
     for b in sorted(rows):
         for r in sorted(rows[b], key=lambda r: r["seed"]):
             for f in r["failures"]:
                 print(f"- {b} seed {r['seed']}: {f}")
+    print()
+    for b in sorted(rows):
+        for r in sorted(rows[b], key=lambda r: r["seed"]):
+            if r["worse"]:
+                print(f"- {b} seed {r['seed']} worse: {'; '.join(r['worse'])}")
+
+
+def _worse_cell(c: dict) -> str:
+    return f"{int(c['worse'])} ({int(c['worse_loc'])} / {int(c['worse_hall'])} / {int(c['worse_map'])})"
 
 
 if __name__ == "__main__":

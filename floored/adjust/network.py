@@ -70,6 +70,19 @@ class NetworkParams:
     turns this off."""
     bundle_overlap: float = 0.5
     """... overlapping along at least this share of the shorter one's length."""
+    room_depth_quantile: float = 0.1
+    """... or closer than a hallway width plus the smaller side of the floor's smaller
+    rooms (this quantile of its room walks' short sides, :func:`shallow_room_depth`),
+    when that is more: a room needs that much between two centrelines, so two walked
+    bands with less between them are still one hallway. Rougher inputs place the walks
+    of one hallway farther apart (phone errors twice the simulator's defaults put a
+    corridor's walks in three bands 4 m apart, 1.9 widths), and a floor's room walks say
+    how big its rooms are whatever the noise (they are short, and walked inside the
+    room). Measured (``bench/robustness.py --seeds 10 --particles 300``, 60 floors):
+    with phone errors twice the defaults (``--rough 2``) the floors worse than their
+    input on the whole-map F fell from 25 to 16 and the rooms drawn rose from 1,436 to
+    1,502; at the default noise the worse floors stayed 27 and 16 more rooms were
+    drawn."""
 
 
 NEAR_NODE = 0.5
@@ -356,12 +369,43 @@ def _bundle_of(a: Segment, b: Segment, params: NetworkParams, limit: float) -> b
     )
 
 
-def _merge_bundles(segments: list[Segment], params: NetworkParams, width: float) -> list[Segment]:
+def shallow_room_depth(doc: Document, quantile: float) -> float:
+    """The smaller side of the floor's smaller rooms: ``quantile`` of the short sides of
+    its room walks' minimum rotated rectangles (0 with no room walk). Room walks keep
+    off the walls, so this is a little less than the rooms' own."""
+    rings = [
+        np.asarray(t.points, dtype=np.float64)
+        for t in doc.traces
+        if t.kind == "room" and len(t.points) >= 3
+    ]
+    if not rings:
+        return 0.0
+    boxes = shapely.minimum_rotated_rectangle([shapely.MultiPoint(r) for r in rings])
+    short = []
+    for box in boxes:
+        xy = shapely.get_coordinates(box)
+        sides = np.hypot(*np.diff(xy, axis=0).T)
+        short.append(float(sides[:2].min()) if len(sides) >= 2 else 0.0)
+    return float(np.quantile(short, quantile))
+
+
+def bundle_limit(params: NetworkParams, width: float, room_depth: float) -> float:
+    """How far apart two parallel walked bands may be and still be one hallway: the
+    larger of ``bundle_widths`` hallway widths and a width plus ``room_depth`` (the
+    smaller rooms' short side: no room fits between them); 0 when bundling is off."""
+    if params.bundle_widths <= 0:
+        return 0.0
+    return max(params.bundle_widths * width, width + room_depth)
+
+
+def _merge_bundles(
+    segments: list[Segment], params: NetworkParams, width: float, room_depth: float = 0.0
+) -> list[Segment]:
     """Parallel segments a few metres apart along most of their length become one
-    hallway with an offset bundle (``NetworkParams.bundle_widths``); the longer one is
-    the hallway, its extent grown over the bundle's points. Pairs are taken longest
-    first, so the result does not depend on the order of the walks."""
-    limit = params.bundle_widths * width
+    hallway with an offset bundle (:func:`bundle_limit`); the longer one is the hallway,
+    its extent grown over the bundle's points. Pairs are taken longest first, so the
+    result does not depend on the order of the walks."""
+    limit = bundle_limit(params, width, room_depth)
     if limit <= params.merge_offset_m or len(segments) < 2:
         return segments
     order = sorted(range(len(segments)), key=lambda i: (-segments[i].length, i))
@@ -439,7 +483,8 @@ def build_network(doc: Document, params: NetworkParams | None = None) -> Hallway
     raw = _merge_duplicates(raw, params)
     hallway_traces = [t for t in doc.traces if t.kind == "hallway"]
     width = estimate_hallway_width(hallway_traces, best_estimates(doc))
-    raw = _merge_bundles(raw, params, width)
+    depth = shallow_room_depth(doc, params.room_depth_quantile)
+    raw = _merge_bundles(raw, params, width, depth)
     short = [s for s in raw if s.length < params.min_segment_m]
     raw = [s for s in raw if s.length >= params.min_segment_m]
     if short:

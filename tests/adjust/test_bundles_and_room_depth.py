@@ -1,0 +1,88 @@
+"""Two walked bands closer than a room's depth plus a hallway width are one hallway: the
+floor's room walks say how deep its rooms are (``shallow_room_depth``)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from adjust_floors import walked_floor
+from golden_floors import room_walk
+
+from floored.adjust.network import (
+    NetworkParams,
+    build_network,
+    bundle_limit,
+    shallow_room_depth,
+)
+from floored.io.native import parse_document
+
+
+def _room(data: dict, k: int, x: float, depth: float) -> None:
+    """A 4 m wide room ``depth`` deep south of the hallways (its door at (x, -10)),
+    walked from its door; only its depth matters here."""
+    ring = np.array(
+        [[x, -10.0], [x - 2, -10.0], [x - 2, -10 - depth], [x + 2, -10 - depth], [x + 2, -10.0]]
+    )
+    n = 20
+    data["landmarks"].append(
+        {
+            "id": f"D{k}",
+            "kind": "door",
+            "room": f"R{k}",
+            "samples": {
+                "x": [x] * n,
+                "y": [-10.0] * n,
+                "phi": [0.0] * n,
+                "wl": [1.0] * n,
+                "wr": [1.0] * n,
+                "weight": [1.0] * n,
+            },
+        }
+    )
+    walk = room_walk(ring + np.array([0.0, -0.4]), seed=k)
+    data["traces"].append(
+        {"id": f"TR{k}", "kind": "room", "room": f"R{k}", "door": f"D{k}", "points": walk.tolist()}
+    )
+
+
+def _bands(offset: float, depth: float | None) -> dict:
+    """A 60 m corridor walked down its middle and again by a walk placed ``offset``
+    metres to its side; with ``depth``, three rooms that deep."""
+    data = walked_floor([((0, 0), (60, 0))], landmarks=False)
+    s = np.arange(0.0, 50.0, 0.7)
+    pts = np.column_stack([s, s * 0 + offset])
+    data["traces"].append({"id": "T9", "kind": "hallway", "points": pts.tolist()})
+    if depth is not None:
+        for k, x in enumerate((10.0, 30.0, 50.0)):
+            _room(data, k, x, depth)
+    return data
+
+
+def _doc(data: dict):  # noqa: ANN202
+    return parse_document(data)
+
+
+def test_the_shallower_rooms_depth_is_read_off_the_room_walks():
+    doc = _doc(_bands(4.5, 6.0))
+    depth = shallow_room_depth(doc, 0.1)
+    assert 3.7 < depth < 4.2  # the rooms' smaller side: 4 m wide, 6 m deep
+    assert shallow_room_depth(_doc(_bands(4.5, None)), 0.1) == 0.0
+    params = NetworkParams()
+    assert bundle_limit(params, 2.0, 0.0) == pytest.approx(params.bundle_widths * 2.0)
+    assert bundle_limit(params, 2.0, 4.0) == pytest.approx(6.0)
+    assert bundle_limit(NetworkParams(bundle_widths=0.0), 2.0, 6.0) == 0.0
+
+
+def test_bands_closer_than_a_room_plus_a_width_are_one_hallway():
+    # 4.5 m apart: more than 1.6 widths, but no 4 x 6 m room fits between them.
+    net = build_network(_doc(_bands(4.5, 6.0)))
+    assert len(net.segments) == 1
+    (seg,) = net.segments
+    assert len(seg.bundles) == 1
+    # Without room walks the widths alone decide: two hallways.
+    assert len(build_network(_doc(_bands(4.5, None))).segments) == 2
+
+
+def test_bands_a_room_apart_stay_two_hallways():
+    # 12 m apart: a 4 x 6 m room fits between them.
+    assert len(build_network(_doc(_bands(12.0, 6.0))).segments) == 2
