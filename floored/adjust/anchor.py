@@ -82,7 +82,9 @@ def _across(sol: Solution, net: HallwayNetwork, lid: str, xy: np.ndarray) -> boo
     wall = sol.walls.get(sol.wall_of.get(lid, ""))
     if wall is None or wall.segment is None:
         return False
-    return float(net.segment(wall.segment).offset(xy[None])[0]) * wall.side <= 0
+    from floored.adjust.assign import band_offsets
+
+    return float(band_offsets(net.segment(wall.segment), xy[None])[0]) * wall.side <= 0
 
 
 def anchored(sol: Solution, net: HallwayNetwork, evidence: dict) -> Solution:

@@ -6,7 +6,9 @@ and each wall's line voted from all its particle samples (paper IV-A-2).
   ``ASSIGN_OFFSET_M`` across and whose extent reaches it along; its side is the sign
   of its offset from that centreline, except for a door with a room walk: a door is in
   the wall between its hallway and its room, so its side is the side its room's walk
-  goes to (:func:`room_ways`). Landmarks that no segment takes are clustered as
+  goes to (:func:`room_ways`). Where walks of the hallway were placed beside it (its
+  bundles), offsets are measured from the walked band nearest the landmark
+  (:func:`band_offsets`): the walks that saw it placed it beside their band. Landmarks that no segment takes are clustered as
   the paper does, by DBSCAN on orientation then offset (:mod:`floored.structure
   .clustering`), into free walls (a wall with no walk along it).
 - Both sides of a hallway are voted together (:func:`vote_parallel`), so they come out
@@ -87,6 +89,48 @@ class HallwayEvidence:
     source: str = "traces"  # "walls", "wall+traces" or "traces"
 
 
+def _bands(seg: Segment) -> list[tuple[np.ndarray, float, float]]:
+    """Each walked band of a segment (its own walks first, then its bundles): the line
+    offset = a + b station fitted to its points, and the stations it covers."""
+    out = []
+    for pts in [seg.points, *seg.bundles]:
+        st, off = seg.station(pts), seg.offset(pts)
+        if len(st) >= 2 and np.ptp(st) > 1e-6:
+            coef = np.polyfit(st, off, 1)
+        else:
+            coef = np.array([0.0, float(np.mean(off)) if len(off) else 0.0])
+        out.append((coef, float(st.min(initial=0.0)), float(st.max(initial=0.0))))
+    return out
+
+
+def band_offsets(seg: Segment, xy: np.ndarray) -> np.ndarray:
+    """Offsets of points across ``seg``, each from the walked band nearest it (among
+    the bands that reach it along, ``ALONG_SLACK_M`` past their ends), as if that band
+    lay on the segment's own walks. Without bundles: the plain offsets."""
+    xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+    off = seg.offset(xy)
+    if not seg.bundles or not len(xy):
+        return off
+    st = seg.station(xy)
+    bands = _bands(seg)
+    own = np.polyval(bands[0][0], st)
+    best = off - own
+    gap = np.abs(best)
+    for coef, lo, hi in bands[1:]:
+        rel = off - np.polyval(coef, st)
+        near = (np.abs(rel) < gap) & (st >= lo - ALONG_SLACK_M) & (st <= hi + ALONG_SLACK_M)
+        best = np.where(near, rel, best)
+        gap = np.where(near, np.abs(rel), gap)
+    return best + own
+
+
+def _band_reach(seg: Segment) -> float:
+    """How far across its centreline a segment's walked bands reach."""
+    if not seg.bundles:
+        return 0.0
+    return max(float(np.abs(seg.offset(pts)).max(initial=0.0)) for pts in seg.bundles)
+
+
 def assign_landmarks(doc: Document, net: HallwayNetwork) -> dict[str, tuple[str, int]]:
     """Landmark id -> (segment id, side) for the landmarks that a segment takes.
 
@@ -100,7 +144,9 @@ def assign_landmarks(doc: Document, net: HallwayNetwork) -> dict[str, tuple[str,
     best = np.array([lm.samples.best()[:3] for lm in doc.landmarks])
     ways = room_ways(doc)
     reach = [
-        s.centreline(ALONG_SLACK_M).buffer(ASSIGN_OFFSET_M + 1e-6, cap_style="flat")
+        s.centreline(ALONG_SLACK_M).buffer(
+            ASSIGN_OFFSET_M + _band_reach(s) + 1e-6, cap_style="flat"
+        )
         for s in net.segments
     ]
     li, si = shapely.STRtree(reach).query(shapely.points(best[:, :2]), predicate="intersects")
@@ -111,7 +157,7 @@ def assign_landmarks(doc: Document, net: HallwayNetwork) -> dict[str, tuple[str,
         if abs(float(angle_diff_pi(best[i, 2], seg.phi))) > np.radians(ASSIGN_ANGLE_DEG):
             continue
         p = best[i : i + 1, :2]
-        off = float(seg.offset(p)[0])
+        off = float(band_offsets(seg, p)[0])
         st = float(seg.station(p)[0])
         if abs(off) > ASSIGN_OFFSET_M or not (
             seg.s0 - ALONG_SLACK_M <= st <= seg.s1 + ALONG_SLACK_M
@@ -148,17 +194,24 @@ def on_its_side(doc: Document, seg: Segment, ids: list[str], side: int) -> list[
     if not ids:
         return []
     best = np.array([doc.landmark(lid).samples.best()[:2] for lid in ids])
-    offs = seg.offset(best)
+    offs = band_offsets(seg, best)
     return [lid for lid, o in zip(ids, offs, strict=True) if o * side > 0]
 
 
-def _samples(doc: Document, ids: list[str]) -> tuple[np.ndarray, ...]:
-    """All samples of landmarks, each landmark's weights summing to one."""
+def _samples(doc: Document, ids: list[str], seg: Segment | None = None) -> tuple[np.ndarray, ...]:
+    """All samples of landmarks, each landmark's weights summing to one; with ``seg``,
+    each landmark's samples moved across with its walked band onto the segment's own
+    walks (:func:`band_offsets`), as the solve moves a bundle onto its hallway."""
     xs, ys, ps, ws = [], [], [], []
-    for lid in ids:
+    shift = np.zeros((len(ids), 2))
+    if seg is not None and seg.bundles and ids:
+        best = np.array([doc.landmark(lid).samples.best()[:2] for lid in ids])
+        across = band_offsets(seg, best) - seg.offset(best)
+        shift = across[:, None] * np.array([-np.sin(seg.phi), np.cos(seg.phi)])[None, :]
+    for k, lid in enumerate(ids):
         s = doc.landmark(lid).samples
-        xs.append(s.x)
-        ys.append(s.y)
+        xs.append(s.x + shift[k, 0])
+        ys.append(s.y + shift[k, 1])
         ps.append(s.phi)
         ws.append(s.weight / s.weight.sum())
     return np.concatenate(xs), np.concatenate(ys), np.concatenate(ps), np.concatenate(ws)
@@ -178,7 +231,7 @@ def hallway_evidence(
         present = [(side, ids) for side, ids in sides if ids]
         voters = [on_its_side(doc, s, ids, side) or ids for side, ids in present]
         if len(present) == 2:
-            votes = vote_parallel([_samples(doc, ids) for ids in voters], s.phi)
+            votes = vote_parallel([_samples(doc, ids, s) for ids in voters], s.phi)
             for (side, ids), v in zip(present, votes, strict=True):
                 ev.walls.append(SideWall(ids, v, s.id, side))
             d = [float(offsets(*v.line.point(0.0), s.phi)) for v in votes]
@@ -186,7 +239,7 @@ def hallway_evidence(
             ev.width, ev.width_sd, ev.source = width, width_sd(voters), "walls"
         elif present:
             side, ids = present[0]
-            v = vote_line(*_samples(doc, voters[0]), s.phi)
+            v = vote_line(*_samples(doc, voters[0], s), s.phi)
             ev.walls.append(SideWall(ids, v, s.id, side))
             # The walls' distance from the walked centreline is about half the width.
             half = abs(float(offsets(*v.line.point(0.0), s.phi)) - float(offsets(*s.centre, s.phi)))

@@ -8,6 +8,7 @@ import pytest
 from adjust_floors import walked_floor
 from golden_floors import room_walk
 
+from floored.adjust.assign import assign_landmarks, band_offsets, hallway_evidence
 from floored.adjust.network import (
     NetworkParams,
     build_network,
@@ -15,6 +16,7 @@ from floored.adjust.network import (
     shallow_room_depth,
 )
 from floored.io.native import parse_document
+from floored.structure.lines import angle_diff_pi
 
 
 def _room(data: dict, k: int, x: float, depth: float) -> None:
@@ -86,3 +88,47 @@ def test_bands_closer_than_a_room_plus_a_width_are_one_hallway():
 def test_bands_a_room_apart_stay_two_hallways():
     # 12 m apart: a 4 x 6 m room fits between them.
     assert len(build_network(_doc(_bands(12.0, 6.0))).segments) == 2
+
+
+def _poster(lid: str, x: float, y: float) -> dict:
+    n = 40
+    rng = np.random.default_rng(abs(hash(lid)) % 2**32)
+    return {
+        "id": lid,
+        "kind": "poster",
+        "samples": {
+            "x": (x + rng.normal(0, 0.1, n)).tolist(),
+            "y": (y + rng.normal(0, 0.1, n)).tolist(),
+            "phi": [0.0] * n,
+            "wl": [2.0] * n,
+            "wr": [2.0] * n,
+            "weight": [1.0] * n,
+        },
+    }
+
+
+def test_a_bundles_landmarks_take_their_side_from_the_band_that_saw_them():
+    # The walk placed 4.5 m north saw posters on both walls of the corridor (y = +-1.25)
+    # and placed them beside itself: at 4.5 + 1.25 and 4.5 - 1.25.
+    data = _bands(4.5, 6.0)
+    for k, x in enumerate((5.0, 15.0, 25.0, 35.0, 45.0)):
+        data["landmarks"].append(_poster(f"N{k}", x + 1.0, 4.5 + 1.25))
+        data["landmarks"].append(_poster(f"S{k}", x + 2.0, 4.5 - 1.25))
+    doc = _doc(data)
+    net = build_network(doc)
+    (seg,) = net.segments
+    assert len(seg.bundles) == 1
+    north = 1 if seg.offset(np.array([[30.0, 5.0]]))[0] > 0 else -1
+    assigned = assign_landmarks(doc, net)
+    for k in range(5):
+        assert assigned[f"N{k}"] == (seg.id, north)
+        assert assigned[f"S{k}"] == (seg.id, -north)
+    # Their samples vote with the corridor's own walls: parallel to the walks, 2.5 m.
+    (ev,) = hallway_evidence(doc, net, assigned)
+    assert ev.source == "walls" and ev.width == pytest.approx(2.5, abs=0.3)
+    for w in ev.walls:
+        assert abs(float(angle_diff_pi(w.vote.line.phi, seg.phi))) < np.radians(1.0)
+    offs = band_offsets(seg, np.array([[30.0, 5.75], [30.0, 3.25], [30.0, 1.25]]))
+    assert offs[0] * north == pytest.approx(1.25, abs=0.2)
+    assert offs[1] * north == pytest.approx(-1.25, abs=0.2)
+    assert offs[2] * north == pytest.approx(1.25, abs=0.2)  # the corridor's own band
