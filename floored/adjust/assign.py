@@ -91,7 +91,11 @@ class HallwayEvidence:
 
 def _bands(seg: Segment) -> list[tuple[np.ndarray, float, float]]:
     """Each walked band of a segment (its own walks first, then its bundles): the line
-    offset = a + b station fitted to its points, and the stations it covers."""
+    offset = a + b station fitted to its points, and the stations it covers. Kept on
+    the segment (a network's segments do not change once built)."""
+    kept = seg.__dict__.get("_bands")
+    if kept is not None and kept[0] == len(seg.bundles):
+        return kept[1]
     out = []
     for pts in [seg.points, *seg.bundles]:
         st, off = seg.station(pts), seg.offset(pts)
@@ -100,6 +104,7 @@ def _bands(seg: Segment) -> list[tuple[np.ndarray, float, float]]:
         else:
             coef = np.array([0.0, float(np.mean(off)) if len(off) else 0.0])
         out.append((coef, float(st.min(initial=0.0)), float(st.max(initial=0.0))))
+    seg.__dict__["_bands"] = (len(seg.bundles), out)
     return out
 
 

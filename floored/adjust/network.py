@@ -70,6 +70,10 @@ class NetworkParams:
     turns this off."""
     bundle_overlap: float = 0.5
     """... overlapping along at least this share of the shorter one's length."""
+    fan_start_m: float = 3.0
+    """Two segments whose ends come this close (about a hallway's width: walks leaving
+    one place) and that part at less than ``min_junction_deg`` are one hallway fanned
+    out by the input (:func:`_fans_out_of`)."""
     room_depth_quantile: float = 0.1
     """... or closer than a hallway width plus the smaller side of the floor's smaller
     rooms (this quantile of its room walks' short sides, :func:`shallow_room_depth`),
@@ -337,36 +341,59 @@ def _merge_duplicates(segments: list[Segment], params: NetworkParams) -> list[Se
 
 
 def _maybe_parallel(
-    first: list[Segment], second: list[Segment], params: NetworkParams, across: float
+    first: list[Segment],
+    second: list[Segment],
+    params: NetworkParams,
+    across: float | np.ndarray,
+    turn_deg: float | None = None,
 ) -> np.ndarray:
     """Which pairs (a, b) of ``first`` x ``second`` may pass :func:`_parallel_within`
     (a mask, rows ``first``): its two tests on every pair at once, with a little slack,
     so that no pair that passes is left out; callers make the exact test on these
     alone (a test of every pair, one at a time, was most of the network's cost on a
-    5,000-landmark floor). Both tests are of directions and centres only."""
+    5,000-landmark floor). Both tests are of directions and centres only. ``across``
+    may be one per ``second``; ``turn_deg`` (default ``merge_angle_deg``) bounds the
+    turn."""
     phi_a = np.array([s.phi for s in first], dtype=np.float64)[:, None]
     phi_b = np.array([s.phi for s in second], dtype=np.float64)[None, :]
     ca = np.array([s.centre for s in first], dtype=np.float64).reshape(-1, 2)
     cb = np.array([s.centre for s in second], dtype=np.float64).reshape(-1, 2)
     out = np.zeros((len(first), len(second)), dtype=bool)
-    turn_limit = np.radians(params.merge_angle_deg) + 1e-9
+    turn_limit = np.radians(params.merge_angle_deg if turn_deg is None else turn_deg) + 1e-9
+    reach = np.broadcast_to(np.asarray(across, dtype=np.float64), (len(second),))[None, :]
     for lo in range(0, len(first), 1024):  # rows in blocks: memory stays bounded
         rows = slice(lo, lo + 1024)
         turn = np.abs(angle_diff_pi(phi_a[rows], phi_b))
         dx = cb[None, :, 0] - ca[rows, None, 0]
         dy = cb[None, :, 1] - ca[rows, None, 1]
         off = dx * -np.sin(phi_a[rows]) + dy * np.cos(phi_a[rows])
-        out[rows] = (turn <= turn_limit) & (np.abs(off) <= across + 1e-6)
+        out[rows] = (turn <= turn_limit) & (np.abs(off) <= reach + 1e-6)
     return out
 
 
 def _bundle_of(a: Segment, b: Segment, params: NetworkParams, limit: float) -> bool:
     """Whether the shorter ``b`` is a bundle of ``a``: parallel, within ``limit`` of its
-    axis, overlapping along at least ``bundle_overlap`` of ``b``'s length."""
-    return (
-        _parallel_within(a, b, params, limit)
-        and a.overlap_of(b) >= params.bundle_overlap * b.length
-    )
+    axis, overlapping along at least ``bundle_overlap`` of ``b``'s length; or fanned
+    out of it (:func:`_fans_out_of`)."""
+    if a.overlap_of(b) < params.bundle_overlap * b.length:
+        return False
+    return _parallel_within(a, b, params, limit) or _fans_out_of(a, b, params, limit)
+
+
+def _fans_out_of(a: Segment, b: Segment, params: NetworkParams, limit: float) -> bool:
+    """Whether ``b`` leaves from where ``a`` does (an end of each within
+    ``fan_start_m``) at less than ``min_junction_deg``: two hallways never meet that
+    shallow, so this is one hallway whose walks the input turned apart after a bad turn
+    into it (phone errors twice the simulator's defaults fanned an L-shaped floor's long
+    arm into two bands 12 degrees apart from a common start). Only from a common end:
+    two of a rough grid's parallel hallways, 35 m apart, converge at 13 degrees without
+    one."""
+    if a.angle_to(b) >= np.radians(params.min_junction_deg):
+        return False
+    ends_a = np.array([a.point(a.s0), a.point(a.s1)])
+    ends_b = np.array([b.point(b.s0), b.point(b.s1)])
+    gaps = np.hypot(*(ends_a[:, None, :] - ends_b[None, :, :]).transpose(2, 0, 1))
+    return bool(gaps.min() <= min(params.fan_start_m, limit))
 
 
 def shallow_room_depth(doc: Document, quantile: float) -> float:
@@ -412,7 +439,10 @@ def _merge_bundles(
     rank = {k: n for n, k in enumerate(order)}
     # Merging leaves directions and centres as they are, so the pairs that may be
     # parallel and near are found once (see _maybe_parallel); the others would fail.
-    near = _maybe_parallel(segments, segments, params, limit)
+    # A fanned-out b's centre lies up to half its length times the fan's sine off a.
+    half = 0.5 * np.array([s.length for s in segments], dtype=np.float64)
+    fan = limit + half * np.sin(np.radians(params.min_junction_deg))
+    near = _maybe_parallel(segments, segments, params, fan, params.min_junction_deg)
     gone: set[int] = set()
     for i in order:
         if i in gone:

@@ -132,3 +132,27 @@ def test_a_bundles_landmarks_take_their_side_from_the_band_that_saw_them():
     assert offs[0] * north == pytest.approx(1.25, abs=0.2)
     assert offs[1] * north == pytest.approx(-1.25, abs=0.2)
     assert offs[2] * north == pytest.approx(1.25, abs=0.2)  # the corridor's own band
+
+
+def _fan(degrees: float) -> dict:
+    """A 60 m corridor along y = 0 walked down its middle, and a second walk from its
+    start that the input turned ``degrees`` away (a bad turn into the corridor)."""
+    data = walked_floor([((0, 0), (60, 0))], landmarks=False)
+    s = np.arange(0.0, 55.0, 0.7)
+    a = np.radians(degrees)
+    pts = np.column_stack([s * np.cos(a), s * np.sin(a)])
+    data["traces"].append({"id": "T9", "kind": "hallway", "points": pts.tolist()})
+    return data
+
+
+def test_a_walk_fanned_out_of_a_corridor_at_a_shallow_angle_is_its_bundle():
+    net = build_network(_doc(_fan(10.0)))
+    (seg,) = net.segments  # 9.6 m apart at its far end: no plain bundle
+    assert len(seg.bundles) == 1
+    assert abs(float(angle_diff_pi(seg.phi, 0.0))) < np.radians(1.0)
+
+
+def test_hallways_meeting_at_a_junction_angle_are_not_a_fan():
+    net = build_network(_doc(_fan(30.0)))
+    assert len(net.segments) == 2
+    assert all(not s.bundles for s in net.segments)
