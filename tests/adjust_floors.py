@@ -119,3 +119,35 @@ def walked_floor(
 
 LOOP = [((0, 0), (40, 0)), ((40, 0), (40, 30)), ((40, 30), (0, 30)), ((0, 30), (0, 0))]
 """A 40 x 30 m loop of four hallways."""
+
+
+def landmark(
+    lid: str,
+    x: float,
+    y: float,
+    phi: float = 0.0,
+    *,
+    kind: str = "poster",
+    room: str | None = None,
+    n: int = 60,
+    sd: float = 0.1,
+    seed: int = 0,
+) -> dict[str, Any]:
+    """A landmark of ``n`` samples spread ``sd`` metres about (x, y), all at wall
+    orientation ``phi`` (a door when ``room`` is given)."""
+    rng = np.random.default_rng(seed)
+    out: dict[str, Any] = {
+        "id": lid,
+        "kind": "door" if room is not None else kind,
+        "samples": {
+            "x": (x + rng.normal(0, sd, n)).tolist(),
+            "y": (y + rng.normal(0, sd, n)).tolist(),
+            "phi": [float(np.mod(phi, np.pi))] * n,
+            "wl": [1.0] * n,
+            "wr": [1.0] * n,
+            "weight": [1.0] * n,
+        },
+    }
+    if room is not None:
+        out["room"] = room
+    return out

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from adjust_floors import walked_floor
+from adjust_floors import landmark, walked_floor
 from golden_floors import room_walk
 
 from floored.adjust.assign import assign_landmarks, band_offsets, hallway_evidence
@@ -25,22 +25,7 @@ def _room(data: dict, k: int, x: float, depth: float) -> None:
     ring = np.array(
         [[x, -10.0], [x - 2, -10.0], [x - 2, -10 - depth], [x + 2, -10 - depth], [x + 2, -10.0]]
     )
-    n = 20
-    data["landmarks"].append(
-        {
-            "id": f"D{k}",
-            "kind": "door",
-            "room": f"R{k}",
-            "samples": {
-                "x": [x] * n,
-                "y": [-10.0] * n,
-                "phi": [0.0] * n,
-                "wl": [1.0] * n,
-                "wr": [1.0] * n,
-                "weight": [1.0] * n,
-            },
-        }
-    )
+    data["landmarks"].append(landmark(f"D{k}", x, -10.0, room=f"R{k}", n=20, sd=0.0))
     walk = room_walk(ring + np.array([0.0, -0.4]), seed=k)
     data["traces"].append(
         {"id": f"TR{k}", "kind": "room", "room": f"R{k}", "door": f"D{k}", "points": walk.tolist()}
@@ -90,30 +75,13 @@ def test_bands_a_room_apart_stay_two_hallways():
     assert len(build_network(_doc(_bands(12.0, 6.0))).segments) == 2
 
 
-def _poster(lid: str, x: float, y: float) -> dict:
-    n = 40
-    rng = np.random.default_rng(abs(hash(lid)) % 2**32)
-    return {
-        "id": lid,
-        "kind": "poster",
-        "samples": {
-            "x": (x + rng.normal(0, 0.1, n)).tolist(),
-            "y": (y + rng.normal(0, 0.1, n)).tolist(),
-            "phi": [0.0] * n,
-            "wl": [2.0] * n,
-            "wr": [2.0] * n,
-            "weight": [1.0] * n,
-        },
-    }
-
-
 def test_a_bundles_landmarks_take_their_side_from_the_band_that_saw_them():
     # The walk placed 4.5 m north saw posters on both walls of the corridor (y = +-1.25)
     # and placed them beside itself: at 4.5 + 1.25 and 4.5 - 1.25.
     data = _bands(4.5, 6.0)
     for k, x in enumerate((5.0, 15.0, 25.0, 35.0, 45.0)):
-        data["landmarks"].append(_poster(f"N{k}", x + 1.0, 4.5 + 1.25))
-        data["landmarks"].append(_poster(f"S{k}", x + 2.0, 4.5 - 1.25))
+        data["landmarks"].append(landmark(f"N{k}", x + 1.0, 4.5 + 1.25, n=40, seed=2 * k))
+        data["landmarks"].append(landmark(f"S{k}", x + 2.0, 4.5 - 1.25, n=40, seed=2 * k + 1))
     doc = _doc(data)
     net = build_network(doc)
     (seg,) = net.segments

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import shapely
-from adjust_floors import walked_floor
+from adjust_floors import landmark, walked_floor
 from golden_floors import room_walk
 
 from floored.adjust.assign import ROOM_SIDE_MIN_M, assign_landmarks, hallway_evidence
@@ -37,23 +37,7 @@ def _floor(door_y: float | None, *, room_dy: float = 4.0) -> dict:
     data = walked_floor([((0, 0), (40, 0))])
     if door_y is None:
         return data
-    n = 60
-    rng = np.random.default_rng(5)
-    data["landmarks"].append(
-        {
-            "id": "D1",
-            "kind": "door",
-            "room": "R1",
-            "samples": {
-                "x": (20.0 + rng.normal(0, 0.1, n)).tolist(),
-                "y": (door_y + rng.normal(0, 0.1, n)).tolist(),
-                "phi": [0.0] * n,
-                "wl": [1.0] * n,
-                "wr": [1.0] * n,
-                "weight": [1.0] * n,
-            },
-        }
-    )
+    data["landmarks"].append(landmark("D1", 20.0, door_y, room="R1", seed=5))
     ring = ROOM.copy()
     ring[2:4, 1] = 1.25 + room_dy
     walk = room_walk(ring - np.array([0.0, 1.25 - door_y]), seed=4)

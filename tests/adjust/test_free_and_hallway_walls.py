@@ -6,8 +6,7 @@ input placed apart), so the floor here is made to have one."""
 
 from __future__ import annotations
 
-import numpy as np
-from adjust_floors import walked_floor
+from adjust_floors import landmark, walked_floor
 
 from floored.adjust.engine import accepted_keys_of
 from floored.builtin_cues.walls import CollinearWalls
@@ -18,23 +17,8 @@ from floored.registry import Registry
 
 def test_free_walls_and_hallway_walls_solve_together() -> None:
     data = walked_floor([((0, 0), (60, 0))], spacing=9.0)
-    rng = np.random.default_rng(7)
-    n = 60
     for k, x in enumerate((20.0, 26.0, 32.0)):  # a wall 9 m north, along no walk
-        data["landmarks"].append(
-            {
-                "id": f"F{k}",
-                "kind": "poster",
-                "samples": {
-                    "x": (x + rng.normal(0, 0.1, n)).tolist(),
-                    "y": (9.0 + rng.normal(0, 0.1, n)).tolist(),
-                    "phi": (rng.normal(0, 0.01, n) % np.pi).tolist(),
-                    "wl": [2.0] * n,
-                    "wr": [2.0] * n,
-                    "weight": [1.0] * n,
-                },
-            }
-        )
+        data["landmarks"].append(landmark(f"F{k}", x, 9.0, seed=7 + k))
     doc = parse_document(data)
     reg = Registry()
     assert reg.add(CollinearWalls, "test").loaded

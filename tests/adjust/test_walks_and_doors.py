@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import shapely
-from adjust_floors import walked_floor
+from adjust_floors import landmark, walked_floor
 from golden_floors import room_walk
 
 from floored.adjust.network import build_network
@@ -146,26 +146,10 @@ def test_a_door_inside_a_hallway_moves_across_its_wall_to_the_edge_on_its_rooms_
 
 def test_a_room_whose_door_estimate_lies_inside_the_hallway_stays_reachable():
     data = walked_floor([((0, 0), (40, 0))])
-    n = 60
-    rng = np.random.default_rng(3)
     # The door of a 6 x 4 m room on the corridor's north wall (y = 1.25), mapped 0.9 m
     # inside the corridor with its wall's orientation a quarter turn off, so that no
     # wall holds it; its room walk starts at the door.
-    data["landmarks"].append(
-        {
-            "id": "D1",
-            "kind": "door",
-            "room": "R1",
-            "samples": {
-                "x": (20.0 + rng.normal(0, 0.1, n)).tolist(),
-                "y": (0.35 + rng.normal(0, 0.1, n)).tolist(),
-                "phi": [np.pi / 2] * n,
-                "wl": [1.0] * n,
-                "wr": [1.0] * n,
-                "weight": [1.0] * n,
-            },
-        }
-    )
+    data["landmarks"].append(landmark("D1", 20.0, 0.35, np.pi / 2, room="R1", seed=3))
     ring = np.array([[20.0, 1.25], [23.0, 1.25], [23.0, 5.25], [17.0, 5.25], [17.0, 1.25]])
     walk = room_walk(ring - np.array([0.0, 0.9]), seed=4)
     data["traces"].append(
