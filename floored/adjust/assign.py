@@ -28,7 +28,7 @@ import shapely
 from floored.adjust.network import HallwayNetwork, Segment
 from floored.model import Document
 from floored.structure.clustering import cluster_offsets, cluster_orientations
-from floored.structure.lines import angle_diff_pi, circular_mean_pi, offsets
+from floored.structure.lines import Line, angle_diff_pi, circular_mean_pi, offsets
 from floored.structure.voting import Vote, vote_line, vote_parallel
 
 ASSIGN_ANGLE_DEG = 20.0
@@ -222,6 +222,29 @@ def _samples(doc: Document, ids: list[str], seg: Segment | None = None) -> tuple
     return np.concatenate(xs), np.concatenate(ys), np.concatenate(ps), np.concatenate(ws)
 
 
+def _mirrored(
+    doc: Document, seg: Segment, present: list[tuple[int, list[str]]], voters: list[list[str]]
+) -> tuple[list[SideWall], float, str]:
+    """Both sides have landmarks but one has none that may vote (only doors that their
+    rooms put across the hallway): the other side is voted alone, and the silent side's
+    wall is its mirror across the walked centreline, where the walks say the hallway's
+    middle is. With no voter on either side, both vote with what they have."""
+    if not any(voters):
+        votes = vote_parallel([_samples(doc, ids, seg) for _, ids in present], seg.phi)
+        walls = [SideWall(ids, v, seg.id, side) for (side, ids), v in zip(present, votes)]
+        d = [float(offsets(*v.line.point(0.0), seg.phi)) for v in votes]
+        return walls, abs(d[1] - d[0]), "walls"
+    k = 0 if voters[0] else 1
+    v = vote_line(*_samples(doc, voters[k], seg), seg.phi)
+    centre = float(offsets(*seg.centre, v.line.phi))
+    mirror = Vote(Line(v.line.phi, 2.0 * centre - v.line.d), 0.0, 0, 0)
+    walls = [
+        SideWall(present[k][1], v, seg.id, present[k][0]),
+        SideWall(present[1 - k][1], mirror, seg.id, present[1 - k][0]),
+    ]
+    return walls, 2.0 * abs(v.line.d - centre), "wall+traces"
+
+
 def hallway_evidence(
     doc: Document, net: HallwayNetwork, assigned: dict[str, tuple[str, int]]
 ) -> list[HallwayEvidence]:
@@ -234,7 +257,13 @@ def hallway_evidence(
         ev = HallwayEvidence(s)
         sides = [(side, by.get((s.id, side), [])) for side in (-1, 1)]
         present = [(side, ids) for side, ids in sides if ids]
-        voters = [on_its_side(doc, s, ids, side) or ids for side, ids in present]
+        voters = [on_its_side(doc, s, ids, side) for side, ids in present]
+        if len(present) == 2 and not all(voters):
+            ev.walls, ev.width, ev.source = _mirrored(doc, s, present, voters)
+            ev.width_sd = WIDTH_SD_WALL_M
+            out.append(ev)
+            continue
+        voters = [v or ids for v, (_, ids) in zip(voters, present, strict=True)]
         if len(present) == 2:
             votes = vote_parallel([_samples(doc, ids, s) for ids in voters], s.phi)
             for (side, ids), v in zip(present, votes, strict=True):

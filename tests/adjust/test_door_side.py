@@ -98,3 +98,26 @@ def test_the_door_across_its_hallway_does_not_pull_the_hallway():
     assert without.symmetric_difference(with_door).area < 0.02 * without.area
     assert abs(with_door.bounds[3] - without.bounds[3]) < 0.02
     assert abs(with_door.bounds[1] - without.bounds[1]) < 0.02
+
+
+def test_a_wall_with_only_turned_over_doors_is_the_mirror_of_the_other():
+    # No poster on the north wall: its only landmark is the door its room put there,
+    # estimated across the centreline. The north wall is the south one's mirror.
+    data = _floor(-0.6)
+    data["landmarks"] = [lm for lm in data["landmarks"] if not lm["id"].endswith("b")]
+    doc = parse_document(data)
+    net = build_network(doc)
+    (ev,) = hallway_evidence(doc, net, assign_landmarks(doc, net))
+    (seg,) = net.segments
+    north_side = 1 if seg.offset(np.array([[20.0, 3.0]]))[0] > 0 else -1
+    (north,) = [w for w in ev.walls if w.side == north_side]
+    (south,) = [w for w in ev.walls if w.side == -north_side]
+    assert north.landmarks == ["D1"] and north.vote.samples == 0
+    assert abs(float(north.vote.line.point(0.0) @ [0, 1]) - 1.25) < 0.2
+    assert abs(float(south.vote.line.point(0.0) @ [0, 1]) + 1.25) < 0.2
+    assert abs(ev.width - 2.5) < 0.3
+    optimize(doc, _registry(CollinearWalls, RoomShapes))
+    (door,) = [e for e in doc.map.landmarks if e.id == "D1"]
+    assert abs(door.y - 1.25) < 0.3
+    (room,) = doc.map.rooms
+    assert room_polygon(room).centroid.y > 2.0
