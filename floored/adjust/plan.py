@@ -145,7 +145,8 @@ def walk_shifts(
     ``WALK_MARGIN_M`` inside the hallway's walls (:func:`run_offsets`): a per-walk
     correction of place and heading, as pose-graph SLAM makes per pose. Keys per trace
     id: (point index, dx, dy) at each run's first and last point (zero for ends that
-    stay); between them and beyond, the shift is interpolated in point index
+    stay; ``SEAM`` inside them), and where its middle bows out (:func:`_bulges`);
+    between them and beyond, the shift is interpolated in point index
     (:func:`shifted`), so the walk stays one line. ``warped``: :func:`warped_walks`.
 
     Measured over the 30 simulated floors (seeds 1-5): moving runs by their median step
@@ -158,16 +159,65 @@ def walk_shifts(
         h = sol.hallways.get(seg.id)
         for ti, i, j in seg.runs:
             di = dj = np.zeros(2)
+            inner: list[tuple[int, float, float]] = []
             if h is not None:
-                ends = run_offsets(warped[ti][i : j + 1], h)
+                run = warped[ti][i : j + 1]
+                ends = run_offsets(run, h)
                 room = max(0.5 * h.width - WALK_MARGIN_M, 0.0)
                 di, dj = (-(off - np.clip(off, -room, room)) * h.normal() for off in ends)
-                if np.any(di) or np.any(dj):
+                inner = _bulges(run, h, room, ends, i)
+                if np.any(di) or np.any(dj) or inner:
                     moved_any.add(ti)
+            # A run's keys sit a quarter step inside its ends: two runs of one walk share
+            # the point where it turns, and keys of both at that one index made the
+            # interpolation take one run's shift for the other's points (whichever
+            # sorted first), so a run could be moved by its neighbour's correction.
             keys.setdefault(ti, []).extend(
-                [(i, float(di[0]), float(di[1])), (j, float(dj[0]), float(dj[1]))]
+                [
+                    (i + SEAM, float(di[0]), float(di[1])),
+                    *inner,
+                    (j - SEAM, float(dj[0]), float(dj[1])),
+                ]
             )
     return {doc.traces[ti].id: sorted(keys[ti]) for ti in sorted(moved_any)}
+
+
+SEAM = 0.25
+"""Where a run's first and last shift keys sit, in steps inside its ends (see
+:func:`walk_shifts`): the point two runs share gets the mean of their shifts."""
+BULGE_STEPS = 12
+"""Steps (about 8 m) of a run over which one bulge of it is measured (its median
+offset), for :func:`_bulges`."""
+
+
+def _bulges(
+    run: np.ndarray, h: HallwayFit, room: float, ends: tuple[float, float], first: int
+) -> list[tuple[int, float, float]]:
+    """Keys (point index, dx, dy) that also bring the middle of a run inside its
+    hallway where the run bows out of it between its ends (a walk whose heading
+    wandered mid-run: moved at its ends alone, its middle stayed outside, drawn as a
+    walked strip beside the hallway that cut the rooms there out; lshape seed 100 at
+    100 particles lost four rooms so). Each stretch of ``BULGE_STEPS`` steps that,
+    after the ends' shift interpolated, still lies more than ``room`` off the
+    centreline by its median gets a key at its middle; none otherwise."""
+    n = len(run)
+    if n < 3 * BULGE_STEPS:
+        return []
+    rel = run - h.origin()
+    off = rel @ h.normal()
+    t = np.linspace(0.0, 1.0, n)
+    fixed = [o - np.clip(o, -room, room) for o in ends]
+    off = off - ((1 - t) * fixed[0] + t * fixed[1])  # after the ends' shift
+    keys = []
+    for lo in range(BULGE_STEPS, n - BULGE_STEPS, BULGE_STEPS):
+        m = float(np.median(off[lo - BULGE_STEPS // 2 : lo + BULGE_STEPS // 2]))
+        excess = m - float(np.clip(m, -room, room))
+        if excess:
+            k = lo
+            base = (1 - t[k]) * fixed[0] + t[k] * fixed[1]
+            d = -(base + excess) * h.normal()
+            keys.append((first + k, float(d[0]), float(d[1])))
+    return keys
 
 
 def run_offsets(points: np.ndarray, h: HallwayFit) -> tuple[float, float]:
@@ -838,7 +888,7 @@ def build_plan(
                 "rotation": np.round(sol.rotation, 8).tolist(),
                 "translation": np.round(sol.translation, 4).tolist(),
                 "walk_shifts": {
-                    tid: [[int(k), round(dx, 4), round(dy, 4)] for k, dx, dy in keys]
+                    tid: [[round(float(k), 2), round(dx, 4), round(dy, 4)] for k, dx, dy in keys]
                     for tid, keys in walks.items()
                 },
                 "standard_errors": standard_errors(sol, landmarks, doc),

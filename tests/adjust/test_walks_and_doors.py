@@ -9,15 +9,20 @@ import shapely
 from adjust_floors import landmark, walked_floor
 from golden_floors import room_walk
 
+from floored.adjust.engine import _solution, accepted_constraints, network_of
 from floored.adjust.network import build_network
 from floored.adjust.plan import (
     DOOR_TO_ROOM_M,
+    _bulges,
     _doors_onto_rooms,
     _entries,
     door_on_edge,
     door_to_hallway,
     plan_traces,
     run_offsets,
+    shifted,
+    walk_shifts,
+    warped_walks,
 )
 from floored.adjust.solver import HallwayFit
 from floored.builtin_cues.corners import RightAngleCorners
@@ -271,3 +276,49 @@ def test_a_door_left_off_its_trimmed_room_moves_to_where_the_room_meets_the_hall
     assert (est.x, est.y) == pytest.approx((10.0, 1.25), abs=1e-6)
     checks_before = shapely.Point(est.x, est.y).distance(room_polygon(room))
     assert checks_before <= 1e-6
+
+
+def test_a_walk_round_a_corner_is_moved_inside_both_hallways_each_by_its_own_run():
+    # An L of two corridors, each walked three times down its middle, and one more walk
+    # round the corner that the input placed 1.8 m outside both (south of the first,
+    # east of the second). Each of its runs is moved inside its own hallway.
+    data = walked_floor([((0, 0), (40, 0)), ((40, 0), (40, 30))] * 3, landmarks=False)
+    xs, ys = np.arange(2.0, 41.8, 0.7), np.arange(0.0, 26.6, 0.7)
+    a = np.column_stack([xs, np.full(len(xs), -1.8)])
+    b = np.column_stack([np.full(len(ys), 41.8), ys])
+    data["traces"].append({"id": "T9", "kind": "hallway", "points": np.vstack([a, b]).tolist()})
+    doc = parse_document(data)
+    optimize(doc, _registry(CollinearWalls, RightAngleCorners))
+    area = map_hallway_area(doc.map)
+    (walk,) = [p for p, t in zip(plan_traces(doc, doc.map), doc.traces) if t.id == "T9"]
+    assert shapely.contains_xy(area.buffer(0.05), walk[:, 0], walk[:, 1]).all()
+    # Where two runs share the point the walk turns at, each run keeps its own shift:
+    # keys of both at that one index let one run take the other's (whichever sorted
+    # first), and the first run stayed 1.8 m outside.
+    net = network_of(doc)
+    sol = _solution(doc, net, accepted_constraints(doc))
+    k = next(i for i, t in enumerate(doc.traces) if t.id == "T9")
+    turn = len(xs) - 1
+    for seg in net.segments:
+        seg.runs = [r for r in seg.runs if r[0] != k]
+    first, second = sorted(net.segments, key=lambda s: abs(np.cos(s.phi)))[::-1]
+    first.runs.append((k, 0, turn))
+    second.runs.append((k, turn, len(xs) + len(ys) - 1))
+    warped = warped_walks(doc, net, sol)
+    moved = shifted(warped[k], walk_shifts(doc, net, sol, warped)["T9"])
+    assert np.all(moved[: turn - 1, 1] > -1.25) and np.all(moved[turn + 1 :, 0] < 41.25)
+
+
+def test_a_run_that_bows_out_of_its_hallway_mid_way_is_brought_back_there():
+    h = HallwayFit("S1", 0.0, np.array([30.0, 0.0]), 0.0, 2.5, 0.0)
+    x = np.arange(0.0, 60.0, 0.7)
+    y = np.where((x > 20) & (x < 40), -2.6, 0.0)  # its middle 2.6 m south, ends inside
+    run = np.column_stack([x, y])
+    room = 0.5 * h.width - 0.3
+    keys = [(0, 0.0, 0.0), *_bulges(run, h, room, run_offsets(run, h), 0), (len(x) - 1, 0.0, 0.0)]
+    assert len(keys) > 2 and all(dy > 0 for _, _, dy in keys[1:-1])
+    moved = shifted(run, keys)
+    middle = (x > 24) & (x < 36)
+    assert np.all(np.abs(moved[middle, 1]) <= 1.25)
+    # A run inside its hallway gets no key.
+    assert _bulges(np.column_stack([x, 0.3 * np.sin(x)]), h, room, (0.0, 0.0), 0) == []
