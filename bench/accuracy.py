@@ -15,7 +15,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from floor_set import add_floor_options
+from floor_set import add_floor_options, worse
 
 from floored.cli import _parse_sets
 from floored.evaluate import Evaluation, evaluate_map
@@ -97,22 +97,6 @@ HEADER = "| building | map | " + " | ".join(c[0] for c in COLUMNS) + " |"
 RULE = "|" + "---|" * (len(COLUMNS) + 2)
 
 
-def _worse(before: Evaluation, after: Evaluation) -> str:
-    """What got worse from the input to the optimised map, or "" if nothing did."""
-    out = []
-    if after.location_error_m.p90 > before.location_error_m.p90:
-        out.append(
-            f"location p90 {before.location_error_m.p90:.2f} -> {after.location_error_m.p90:.2f} m"
-        )
-    for name, a, b in (
-        ("hallway F", before.hallway.f_score, after.hallway.f_score),
-        ("map F", before.whole_map.f_score, after.whole_map.f_score),
-    ):
-        if b < a:
-            out.append(f"{name} {100 * a:.1f} -> {100 * b:.1f}%")
-    return ", ".join(out)
-
-
 def _row(ev: Evaluation) -> list[float]:
     return [fn(ev) for _, fn, _ in COLUMNS]
 
@@ -183,22 +167,22 @@ def main() -> None:
     print("\n## Every seed\n")
     print(HEADER.replace("| map |", "| seed, map |"))
     print(RULE)
-    worse = []
+    worse_floors = []
     for r in runs:
         print(f"| {r.building} | {r.seed} input | {_fmt(_row(r.input))} |")
         if r.optimized is not None:
             print(f"| {r.building} | {r.seed} optimized | {_fmt(_row(r.optimized))} |")
-            why = _worse(r.input, r.optimized)
+            why = ", ".join(worse(r.input, r.optimized))
             if why:
-                worse.append(f"{r.building} seed {r.seed} ({why})")
+                worse_floors.append(f"{r.building} seed {r.seed} ({why})")
     if any(r.optimized is not None for r in runs):
         times = [r.seconds for r in runs]
         print(f"\noptimize time per floor: mean {np.mean(times):.2f} s, max {max(times):.2f} s")
         print(
-            f"\n{len(worse)} of {len(runs)} seeds where the optimised map is worse than its "
+            f"\n{len(worse_floors)} of {len(runs)} seeds where the optimised map is worse than its "
             "input (hallway F, map F or location p90):"
         )
-        print("\n".join(f"- {w}" for w in worse) or "none")
+        print("\n".join(f"- {w}" for w in worse_floors) or "none")
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 """The simulated floors the accuracy studies run on: every building, seeds 1..N, at a
-particle count, spread over worker processes, and the simulator's noise model as asked
-for. Shared by ``bench/accuracy.py``, ``bench/error_budget.py``,
+particle count, spread over worker processes, the simulator's noise model as asked
+for, and what makes an optimised floor worse than its input. Shared by ``bench/accuracy.py``, ``bench/error_budget.py``,
 ``bench/frame_estimators.py``, ``bench/robustness.py`` and ``bench/trust.py``."""
 
 from __future__ import annotations
@@ -8,6 +8,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 
+from floored.evaluate import Evaluation
 from floored.sim.buildings import BUILDINGS
 from floored.sim.noise import NoiseModel
 
@@ -74,3 +75,23 @@ def noise_fields(text: str, rough: float = 1.0) -> dict[str, float]:
 def noise_model(fields: dict[str, float]) -> NoiseModel:
     """The default noise model with ``fields`` set."""
     return dataclasses.replace(NoiseModel(), **fields)
+
+
+SAME = {"loc": 0.005, "hall": 0.0005, "map": 0.0005}
+"""Differences below these (m; shares) are the same figure at the tables' rounding."""
+
+
+def worse(before: Evaluation, after: Evaluation) -> list[str]:
+    """What got worse from the input (``before``) to the optimised map: landmark p90
+    up, hallway F or whole-map F down, each by more than ``SAME``."""
+    out = []
+    a, b = before.location_error_m.p90, after.location_error_m.p90
+    if b > a + SAME["loc"]:
+        out.append(f"location p90 {a:.2f} -> {b:.2f} m")
+    for key, name, a, b in (
+        ("hall", "hallway F", before.hallway.f_score, after.hallway.f_score),
+        ("map", "map F", before.whole_map.f_score, after.whole_map.f_score),
+    ):
+        if b < a - SAME[key]:
+            out.append(f"{name} {100 * a:.1f} -> {100 * b:.1f}%")
+    return out

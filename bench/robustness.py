@@ -12,11 +12,11 @@ rolled back (the pipeline contains them, so a crash is a failed cue, and the flo
 left without that cue's structure), the plan's own checks afterwards (overlapping room
 pairs, rooms into hallways, unreachable rooms, floors whose hallways are in more than
 one part), and against the truth the floors that came out worse than their input
-(landmark p90 up, hallway F down, whole-map F down; by more than ``SAME`` each, the
-figures' own rounding). Prints a markdown table, then each failure with its floor and
-message, then each worse floor with what got worse. The seeds differ from the accuracy bench's 1-5 on purpose: the sweep looks
-for what those floors never show (a corridor seed 163 and a grid seed 104 at 100
-particles each found a solver bug).
+(``floor_set.worse``: landmark p90 up, hallway F or whole-map F down, beyond the
+figures' rounding). Prints a markdown table, then each failure with its floor and
+message, then each worse floor with what got worse. The seeds differ from the accuracy
+bench's 1-5 on purpose: the sweep looks for what those floors never show (a corridor
+seed 163 and a grid seed 104 at 100 particles each found a solver bug).
 """
 
 from __future__ import annotations
@@ -27,29 +27,7 @@ import time
 from collections import defaultdict
 from multiprocessing import Pool
 
-from floor_set import noise_fields, noise_model
-
-SAME = {"loc": 0.005, "hall": 0.0005, "map": 0.0005}
-"""Differences below these (m; shares) are the same figure at the tables' rounding."""
-
-
-def _figures(ev) -> dict[str, float]:  # noqa: ANN001 (an Evaluation)
-    return {
-        "loc": ev.location_error_m.p90,
-        "hall": ev.hallway.f_score,
-        "map": ev.whole_map.f_score,
-    }
-
-
-def worse(before: dict[str, float], after: dict[str, float]) -> list[str]:
-    """What got worse from ``before`` to ``after`` (landmark p90 up, F-scores down)."""
-    out = []
-    if after["loc"] > before["loc"] + SAME["loc"]:
-        out.append(f"landmark p90 {before['loc']:.2f} -> {after['loc']:.2f} m")
-    for k, name in (("hall", "hallway F"), ("map", "map F")):
-        if after[k] < before[k] - SAME[k]:
-            out.append(f"{name} {100 * before[k]:.1f} -> {100 * after[k]:.1f}%")
-    return out
+from floor_set import noise_fields, noise_model, worse
 
 
 def one(job: tuple[str, int, int, dict[str, float]]) -> dict:
@@ -68,12 +46,12 @@ def one(job: tuple[str, int, int, dict[str, float]]) -> dict:
         BUILDINGS[building](), seed=seed, n_particles=particles, noise=noise_model(noise)
     )
     doc = parse_document(data)
-    before = _figures(evaluate_map(build_uncorrected_map(doc), doc.truth))
+    before = evaluate_map(build_uncorrected_map(doc), doc.truth)
     start = time.perf_counter()
     report = optimize(doc, Registry.discover())
     seconds = time.perf_counter() - start
     checks = check_plan(doc, doc.map)
-    after = _figures(evaluate_map(doc.map, doc.truth))
+    after = evaluate_map(doc.map, doc.truth)
     return {
         "building": building,
         "seed": seed,
@@ -84,8 +62,6 @@ def one(job: tuple[str, int, int, dict[str, float]]) -> dict:
         "unreachable": checks.unreachable_rooms,
         "parts": checks.hallway_components,
         "rooms": len(doc.map.rooms) if doc.map is not None else 0,
-        "before": before,
-        "after": after,
         "worse": worse(before, after),
     }
 
@@ -131,7 +107,7 @@ def main() -> None:
             "parts": sum(r["parts"] > 1 for r in rs),
             "seconds": sum(r["seconds"] for r in rs),
             "worse": sum(bool(r["worse"]) for r in rs),
-            "worse_loc": sum(any(w.startswith("landmark") for w in r["worse"]) for r in rs),
+            "worse_loc": sum(any(w.startswith("location") for w in r["worse"]) for r in rs),
             "worse_hall": sum(any(w.startswith("hallway") for w in r["worse"]) for r in rs),
             "worse_map": sum(any(w.startswith("map") for w in r["worse"]) for r in rs),
         }

@@ -1,11 +1,13 @@
-"""The robustness sweep's judgement of "worse than the input", and the noise settings it
-and the other benches simulate with (``bench/robustness.py``, ``bench/floor_set.py``)."""
+"""The benches' judgement of "worse than the input", and the noise settings they
+simulate with (``bench/floor_set.py``, shared by ``bench/accuracy.py`` and
+``bench/robustness.py``)."""
 
 from __future__ import annotations
 
 import importlib
 import sys
 from pathlib import Path
+from types import SimpleNamespace
 
 import pytest
 
@@ -23,17 +25,27 @@ def bench():  # noqa: ANN201 - the bench modules
         sys.path.remove(str(BENCH))
 
 
+def _ev(loc: float, hall: float, whole: float) -> SimpleNamespace:
+    """The three figures of an Evaluation that ``worse`` reads."""
+    return SimpleNamespace(
+        location_error_m=SimpleNamespace(p90=loc),
+        hallway=SimpleNamespace(f_score=hall),
+        whole_map=SimpleNamespace(f_score=whole),
+    )
+
+
 def test_a_floor_is_worse_only_beyond_the_tables_rounding(bench):
-    robustness, _ = bench
-    before = {"loc": 2.0, "hall": 0.60, "map": 0.90}
-    assert robustness.worse(before, dict(before)) == []
-    assert robustness.worse(before, {"loc": 1.5, "hall": 0.7, "map": 0.95}) == []
-    assert robustness.worse(before, {**before, "loc": 2.004}) == []
-    (loc,) = robustness.worse(before, {**before, "loc": 2.01})
-    assert loc.startswith("landmark p90 2.00 -> 2.01")
-    both = robustness.worse(before, {**before, "hall": 0.59, "map": 0.8999})
+    _, floor_set = bench
+    worse = floor_set.worse
+    before = _ev(2.0, 0.60, 0.90)
+    assert worse(before, _ev(2.0, 0.60, 0.90)) == []
+    assert worse(before, _ev(1.5, 0.7, 0.95)) == []
+    assert worse(before, _ev(2.004, 0.60, 0.90)) == []
+    (loc,) = worse(before, _ev(2.01, 0.60, 0.90))
+    assert loc.startswith("location p90 2.00 -> 2.01")
+    both = worse(before, _ev(2.0, 0.59, 0.8999))
     assert [w.split()[0] for w in both] == ["hallway"]
-    assert robustness.worse(before, {**before, "map": 0.899}) == ["map F 90.0 -> 89.9%"]
+    assert worse(before, _ev(2.0, 0.60, 0.899)) == ["map F 90.0 -> 89.9%"]
 
 
 def test_rough_noise_multiplies_the_phones_errors_only(bench):

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from floored.adjust.assign import band_offsets
 from floored.adjust.network import HallwayNetwork
 from floored.adjust.solver import HallwayFit, Solution, WallFit
 
@@ -82,8 +83,6 @@ def _across(sol: Solution, net: HallwayNetwork, lid: str, xy: np.ndarray) -> boo
     wall = sol.walls.get(sol.wall_of.get(lid, ""))
     if wall is None or wall.segment is None:
         return False
-    from floored.adjust.assign import band_offsets
-
     return float(band_offsets(net.segment(wall.segment), xy[None])[0]) * wall.side <= 0
 
 

@@ -8,9 +8,10 @@ and each wall's line voted from all its particle samples (paper IV-A-2).
   the wall between its hallway and its room, so its side is the side its room's walk
   goes to (:func:`room_ways`). Where walks of the hallway were placed beside it (its
   bundles), offsets are measured from the walked band nearest the landmark
-  (:func:`band_offsets`): the walks that saw it placed it beside their band. Landmarks that no segment takes are clustered as
-  the paper does, by DBSCAN on orientation then offset (:mod:`floored.structure
-  .clustering`), into free walls (a wall with no walk along it).
+  (:func:`band_offsets`): the walks that saw it placed it beside their band. Landmarks
+  that no segment takes are clustered as the paper does, by DBSCAN on orientation then
+  offset (:mod:`floored.structure.clustering`), into free walls (a wall with no walk
+  along it).
 - Both sides of a hallway are voted together (:func:`vote_parallel`), so they come out
   parallel and the vote gives the width; one side alone is voted by itself. A door
   that its room put on the other side of the centreline from its estimate does not
@@ -26,9 +27,10 @@ import numpy as np
 import shapely
 
 from floored.adjust.network import HallwayNetwork, Segment
+from floored.mapping.uncorrected import room_walks
 from floored.model import Document
 from floored.structure.clustering import cluster_offsets, cluster_orientations
-from floored.structure.lines import Line, angle_diff_pi, circular_mean_pi, offsets
+from floored.structure.lines import Line, angle_diff_pi, circular_mean_pi, normal, offsets
 from floored.structure.voting import Vote, vote_line, vote_parallel
 
 ASSIGN_ANGLE_DEG = 20.0
@@ -172,7 +174,7 @@ def assign_landmarks(doc: Document, net: HallwayNetwork) -> dict[str, tuple[str,
             side = 1 if off > 0 else -1
             way = ways.get(doc.landmarks[i].id)
             if way is not None:
-                across = float(way @ np.array([-np.sin(seg.phi), np.cos(seg.phi)]))
+                across = float(way @ normal(seg.phi))
                 if abs(across) >= ROOM_SIDE_MIN_M:
                     side = 1 if across > 0 else -1
             chosen[i] = (abs(off), j, side)
@@ -182,15 +184,16 @@ def assign_landmarks(doc: Document, net: HallwayNetwork) -> dict[str, tuple[str,
 
 
 def room_ways(doc: Document) -> dict[str, np.ndarray]:
-    """Door id -> the way into its room: from the start of its room walks (the door) to
-    their middle, averaged over the walks. Room walks are placed at their door by that
-    start, so this is where the room goes, whatever the door estimate says."""
-    ways: dict[str, list[np.ndarray]] = {}
-    for t in doc.traces:
-        if t.kind == "room" and t.door is not None and len(t.points) >= 2:
+    """Door id -> the way into its room: from the start of the room's walk (the door)
+    to its middle. The walk is the one the plan places the room by
+    (:func:`floored.mapping.uncorrected.room_walks`, started at its door), so the door
+    takes the side its room is drawn on, whatever the door estimate says."""
+    ways = {}
+    for t in room_walks(doc).values():
+        if t.door is not None and len(t.points) >= 2:
             pts = np.asarray(t.points, dtype=np.float64)
-            ways.setdefault(t.door, []).append(pts.mean(axis=0) - pts[0])
-    return {k: np.mean(v, axis=0) for k, v in ways.items()}
+            ways[t.door] = pts.mean(axis=0) - pts[0]
+    return ways
 
 
 def on_its_side(doc: Document, seg: Segment, ids: list[str], side: int) -> list[str]:
@@ -212,7 +215,7 @@ def _samples(doc: Document, ids: list[str], seg: Segment | None = None) -> tuple
     if seg is not None and seg.bundles and ids:
         best = np.array([doc.landmark(lid).samples.best()[:2] for lid in ids])
         across = band_offsets(seg, best) - seg.offset(best)
-        shift = across[:, None] * np.array([-np.sin(seg.phi), np.cos(seg.phi)])[None, :]
+        shift = across[:, None] * normal(seg.phi)[None, :]
     for k, lid in enumerate(ids):
         s = doc.landmark(lid).samples
         xs.append(s.x + shift[k, 0])
@@ -224,16 +227,11 @@ def _samples(doc: Document, ids: list[str], seg: Segment | None = None) -> tuple
 
 def _mirrored(
     doc: Document, seg: Segment, present: list[tuple[int, list[str]]], voters: list[list[str]]
-) -> tuple[list[SideWall], float, str]:
+) -> tuple[list[SideWall], float]:
     """Both sides have landmarks but one has none that may vote (only doors that their
     rooms put across the hallway): the other side is voted alone, and the silent side's
     wall is its mirror across the walked centreline, where the walks say the hallway's
-    middle is. With no voter on either side, both vote with what they have."""
-    if not any(voters):
-        votes = vote_parallel([_samples(doc, ids, seg) for _, ids in present], seg.phi)
-        walls = [SideWall(ids, v, seg.id, side) for (side, ids), v in zip(present, votes)]
-        d = [float(offsets(*v.line.point(0.0), seg.phi)) for v in votes]
-        return walls, abs(d[1] - d[0]), "walls"
+    middle is. The walls and the width."""
     k = 0 if voters[0] else 1
     v = vote_line(*_samples(doc, voters[k], seg), seg.phi)
     centre = float(offsets(*seg.centre, v.line.phi))
@@ -242,7 +240,7 @@ def _mirrored(
         SideWall(present[k][1], v, seg.id, present[k][0]),
         SideWall(present[1 - k][1], mirror, seg.id, present[1 - k][0]),
     ]
-    return walls, 2.0 * abs(v.line.d - centre), "wall+traces"
+    return walls, 2.0 * abs(v.line.d - centre)
 
 
 def hallway_evidence(
@@ -258,11 +256,12 @@ def hallway_evidence(
         sides = [(side, by.get((s.id, side), [])) for side in (-1, 1)]
         present = [(side, ids) for side, ids in sides if ids]
         voters = [on_its_side(doc, s, ids, side) for side, ids in present]
-        if len(present) == 2 and not all(voters):
-            ev.walls, ev.width, ev.source = _mirrored(doc, s, present, voters)
-            ev.width_sd = WIDTH_SD_WALL_M
+        if len(present) == 2 and any(voters) and not all(voters):
+            ev.walls, ev.width = _mirrored(doc, s, present, voters)
+            ev.source, ev.width_sd = "wall+traces", WIDTH_SD_WALL_M
             out.append(ev)
             continue
+        # With no voter at all, a side votes with what it has.
         voters = [v or ids for v, (_, ids) in zip(voters, present, strict=True)]
         if len(present) == 2:
             votes = vote_parallel([_samples(doc, ids, s) for ids in voters], s.phi)

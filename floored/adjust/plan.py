@@ -213,10 +213,9 @@ def _bulges(
         m = float(np.median(off[lo - BULGE_STEPS // 2 : lo + BULGE_STEPS // 2]))
         excess = m - float(np.clip(m, -room, room))
         if excess:
-            k = lo
-            base = (1 - t[k]) * fixed[0] + t[k] * fixed[1]
+            base = (1 - t[lo]) * fixed[0] + t[lo] * fixed[1]
             d = -(base + excess) * h.normal()
-            keys.append((first + k, float(d[0]), float(d[1])))
+            keys.append((first + lo, float(d[0]), float(d[1])))
     return keys
 
 
