@@ -73,7 +73,7 @@ class NetworkParams:
     fan_start_m: float = 3.0
     """Two segments whose ends come this close (about a hallway's width: walks leaving
     one place) and that part at less than ``min_junction_deg`` are one hallway fanned
-    out by the input (:func:`_fans_out_of`)."""
+    out by the input, or that cross there (:func:`_meets_shallow`)."""
     room_depth_quantile: float = 0.1
     """... or closer than a hallway width plus the smaller side of the floor's smaller
     rooms (this quantile of its room walks' short sides, :func:`shallow_room_depth`),
@@ -373,27 +373,56 @@ def _maybe_parallel(
 
 def _bundle_of(a: Segment, b: Segment, params: NetworkParams, limit: float) -> bool:
     """Whether the shorter ``b`` is a bundle of ``a``: parallel, within ``limit`` of its
-    axis, overlapping along at least ``bundle_overlap`` of ``b``'s length; or fanned
-    out of it (:func:`_fans_out_of`)."""
+    axis, overlapping along at least ``bundle_overlap`` of ``b``'s length; or meeting
+    it at a shallow angle (:func:`_meets_shallow`)."""
     if a.overlap_of(b) < params.bundle_overlap * b.length:
         return False
-    return _parallel_within(a, b, params, limit) or _fans_out_of(a, b, params, limit)
+    return _parallel_within(a, b, params, limit) or _meets_shallow(a, b, params, limit)
 
 
-def _fans_out_of(a: Segment, b: Segment, params: NetworkParams, limit: float) -> bool:
-    """Whether ``b`` leaves from where ``a`` does (an end of each within
-    ``fan_start_m``) at less than ``min_junction_deg``: two hallways never meet that
-    shallow, so this is one hallway whose walks the input turned apart after a bad turn
-    into it (phone errors twice the simulator's defaults fanned an L-shaped floor's long
-    arm into two bands 12 degrees apart from a common start). Only from a common end:
-    two of a rough grid's parallel hallways, 35 m apart, converge at 13 degrees without
-    one."""
+def _meets_shallow(a: Segment, b: Segment, params: NetworkParams, limit: float) -> bool:
+    """Whether ``b`` meets ``a`` at less than ``min_junction_deg``: their centrelines,
+    or either's walked points (its bundles' included) and the other's centreline, come
+    within ``fan_start_m`` of each other (they cross, or one leaves from the other or
+    from one of its walked bands). Two hallways never meet that shallow, so this is one
+    hallway whose walks the input turned apart: phone errors twice the simulator's
+    defaults fanned an L-shaped floor's long arm into two bands 12 degrees apart from a
+    common start, crossed a straight corridor's walks in an X of 14 degrees, and turned
+    another's walk 6 degrees off from the end of one of its bands. Only where they
+    meet: two of a rough grid's parallel hallways, 35 m apart, converge at 13 degrees
+    beyond their ends."""
     if a.angle_to(b) >= np.radians(params.min_junction_deg):
         return False
-    ends_a = np.array([a.point(a.s0), a.point(a.s1)])
-    ends_b = np.array([b.point(b.s0), b.point(b.s1)])
-    gaps = np.hypot(*(ends_a[:, None, :] - ends_b[None, :, :]).transpose(2, 0, 1))
-    return bool(gaps.min() <= min(params.fan_start_m, limit))
+    reach = min(params.fan_start_m, limit)
+    la, lb = a.centreline(), b.centreline()
+    gap = float(shapely.distance(la, lb))
+    if gap <= reach:
+        return True
+    for walked, line in ((a, lb), (b, la)):
+        pts = np.vstack([walked.points, *walked.bundles])
+        # Its points lie within their spread of its centreline: most pairs end here.
+        if gap - float(np.abs(walked.offset(pts)).max()) > reach:
+            continue
+        if float(shapely.distance(shapely.MultiPoint(pts), line)) <= reach:
+            return True
+    return False
+
+
+def _walked_axis(s: Segment) -> None:
+    """Turn a segment's axis (about its centre) to the total-least-squares direction of
+    all its walked points, its bundles' included (a mean of its walks' directions), and
+    extend it over them. A hallway whose walks the input turned apart then runs along
+    the mean of its walks, not along its longest band: the corridor's X of 14 degrees
+    would otherwise be squared onto one of its arms. A mean, not a median: a hallway
+    has few bands and any of them may be the one turned. Measured on 30 floors with
+    phone errors twice the defaults (seeds 100-104, 300 particles), floors worse than
+    their input on the whole-map F: this fit 2 (both grids), the points-weighted mean
+    of the bands' directions 2, their weighted median 5; mean whole-map F 88.1, 87.7
+    and 87.0%. Its nodes still follow each band (``_with_nodes`` places them at the
+    bands' own offsets)."""
+    pts = np.vstack([s.points, *s.bundles])
+    s.phi = Strip.fit(pts).phi
+    s.s0, s.s1 = s.extent_along(pts)
 
 
 def shallow_room_depth(doc: Document, quantile: float) -> float:
@@ -444,21 +473,31 @@ def _merge_bundles(
     fan = limit + half * np.sin(np.radians(params.min_junction_deg))
     near = _maybe_parallel(segments, segments, params, fan, params.min_junction_deg)
     gone: set[int] = set()
+    fanned: set[int] = set()
     for i in order:
         if i in gone:
             continue
         a = segments[i]
-        for j in sorted(np.flatnonzero(near[i]).tolist(), key=rank.__getitem__):
-            if j == i or j in gone or segments[j].length > a.length:
-                continue
-            b = segments[j]
-            if not _bundle_of(a, b, params, limit):
-                continue
-            a.bundles += [b.points, *b.bundles]
-            a.runs += b.runs
-            lo, hi = a.extent_along(b.points)
-            a.s0, a.s1 = min(a.s0, lo), max(a.s1, hi)
-            gone.add(j)
+        # Until none is left: a band merged into ``a`` may be where a shorter one meets it.
+        merged = True
+        while merged:
+            merged = False
+            for j in sorted(np.flatnonzero(near[i]).tolist(), key=rank.__getitem__):
+                if j == i or j in gone or segments[j].length > a.length:
+                    continue
+                b = segments[j]
+                if not _bundle_of(a, b, params, limit):
+                    continue
+                if not _parallel_within(a, b, params, limit):
+                    fanned.add(i)
+                a.bundles += [b.points, *b.bundles]
+                a.runs += b.runs
+                lo, hi = a.extent_along(b.points)
+                a.s0, a.s1 = min(a.s0, lo), max(a.s1, hi)
+                gone.add(j)
+                merged = True
+    for i in sorted(fanned):  # after every merge: the pairs above were found unturned
+        _walked_axis(segments[i])
     return [s for k, s in enumerate(segments) if k not in gone]
 
 

@@ -113,11 +113,59 @@ def _fan(degrees: float) -> dict:
     return data
 
 
+def _turn_deg(seg) -> float:  # noqa: ANN001
+    return float(np.degrees(angle_diff_pi(seg.phi, 0.0)))
+
+
 def test_a_walk_fanned_out_of_a_corridor_at_a_shallow_angle_is_its_bundle():
     net = build_network(_doc(_fan(10.0)))
     (seg,) = net.segments  # 9.6 m apart at its far end: no plain bundle
     assert len(seg.bundles) == 1
-    assert abs(float(angle_diff_pi(seg.phi, 0.0))) < np.radians(1.0)
+    # Its axis runs along the mean of its two walks, not along the longer one.
+    assert 2.0 < _turn_deg(seg) < 6.0
+    assert seg.length > 58.0
+
+
+def _walk(data: dict, start: tuple[float, float], degrees: float, length: float) -> None:
+    """A hallway walk from ``start`` at ``degrees``, ``length`` metres long."""
+    s = np.arange(0.0, length, 0.7)
+    a = np.radians(degrees)
+    pts = np.asarray(start) + np.column_stack([s * np.cos(a), s * np.sin(a)])
+    data["traces"].append(
+        {"id": f"T{len(data['traces']) + 1}", "kind": "hallway", "points": pts.tolist()}
+    )
+
+
+def test_walks_crossing_a_corridor_at_a_shallow_angle_are_its_bundle():
+    # A corridor along y = 0 walked twice, and a walk the input turned 14 degrees that
+    # crosses it in the middle: 7 m off at either end, an X that no end shares.
+    data = walked_floor([((0, 0), (60, 0))], landmarks=False)
+    _walk(data, (30.0, 0.0), 0.0, 30.0)
+    a = np.radians(14.0)
+    _walk(data, (30.0 - 28 * np.cos(a), -28 * np.sin(a)), 14.0, 56.0)
+    net = build_network(_doc(data))
+    (seg,) = net.segments
+    assert len(seg.bundles) == 1
+    assert 0.5 < _turn_deg(seg) < 7.0  # between the walks, nearer the two along y = 0
+    assert not net.junctions
+
+
+def test_a_walk_leaving_the_end_of_a_bundle_joins_its_hallway():
+    # The corridor (60 m along y = 0), its bundle (a walk placed 4.5 m north, 50 m), and
+    # a 55 m walk the input turned 8 degrees from that bundle's east end: it meets the
+    # bundle, not the corridor's own walks (4.5 m off at its nearest).
+    data = _bands(4.5, 6.0)
+    _walk(data, (49.6, 4.5), 172.0, 55.0)
+    net = build_network(_doc(data))
+    (seg,) = net.segments
+    assert len(seg.bundles) == 2
+
+
+def test_parallel_hallways_converging_beyond_their_ends_stay_two():
+    # 13 degrees apart, but 8.7 m apart where they come nearest: two hallways.
+    data = walked_floor([((0, 0), (60, 0))], landmarks=False)
+    _walk(data, (0.0, 20.0), -13.0, 50.0)
+    assert len(build_network(_doc(data)).segments) == 2
 
 
 def test_hallways_meeting_at_a_junction_angle_are_not_a_fan():
