@@ -110,25 +110,47 @@ def _bands(seg: Segment) -> list[tuple[np.ndarray, float, float]]:
     return out
 
 
+def _nearest_bands(seg: Segment, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """For points across ``seg``: their offsets from the walked band nearest each
+    (among the bands that reach it along, ``ALONG_SLACK_M`` past their ends), that
+    band's index (0: the segment's own walks) and the stations."""
+    off = seg.offset(xy)
+    st = seg.station(xy)
+    bands = _bands(seg)
+    best = off - np.polyval(bands[0][0], st)
+    gap = np.abs(best)
+    which = np.zeros(len(xy), dtype=int)
+    for k, (coef, lo, hi) in enumerate(bands[1:], start=1):
+        rel = off - np.polyval(coef, st)
+        near = (np.abs(rel) < gap) & (st >= lo - ALONG_SLACK_M) & (st <= hi + ALONG_SLACK_M)
+        best = np.where(near, rel, best)
+        gap = np.where(near, np.abs(rel), gap)
+        which = np.where(near, k, which)
+    return best, which, st
+
+
 def band_offsets(seg: Segment, xy: np.ndarray) -> np.ndarray:
     """Offsets of points across ``seg``, each from the walked band nearest it (among
     the bands that reach it along, ``ALONG_SLACK_M`` past their ends), as if that band
     lay on the segment's own walks. Without bundles: the plain offsets."""
     xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
-    off = seg.offset(xy)
     if not seg.bundles or not len(xy):
-        return off
-    st = seg.station(xy)
-    bands = _bands(seg)
-    own = np.polyval(bands[0][0], st)
-    best = off - own
-    gap = np.abs(best)
-    for coef, lo, hi in bands[1:]:
-        rel = off - np.polyval(coef, st)
-        near = (np.abs(rel) < gap) & (st >= lo - ALONG_SLACK_M) & (st <= hi + ALONG_SLACK_M)
-        best = np.where(near, rel, best)
-        gap = np.where(near, np.abs(rel), gap)
-    return best + own
+        return seg.offset(xy)
+    best, _, st = _nearest_bands(seg, xy)
+    return best + np.polyval(_bands(seg)[0][0], st)
+
+
+def band_turns(seg: Segment, xy: np.ndarray) -> np.ndarray:
+    """How far the walked band nearest each point (as :func:`band_offsets`) is turned
+    from the segment's own walks, radians (counter-clockwise positive): a landmark seen
+    from a band that the input turned is turned with it, and the solve turns the band
+    back onto the hallway. Without bundles: zeros."""
+    xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+    if not seg.bundles or not len(xy):
+        return np.zeros(len(xy))
+    _, which, _ = _nearest_bands(seg, xy)
+    slopes = np.arctan([coef[0] for coef, _, _ in _bands(seg)])
+    return slopes[which] - slopes[0]
 
 
 def _band_reach(seg: Segment) -> float:
@@ -209,18 +231,23 @@ def on_its_side(doc: Document, seg: Segment, ids: list[str], side: int) -> list[
 def _samples(doc: Document, ids: list[str], seg: Segment | None = None) -> tuple[np.ndarray, ...]:
     """All samples of landmarks, each landmark's weights summing to one; with ``seg``,
     each landmark's samples moved across with its walked band onto the segment's own
-    walks (:func:`band_offsets`), as the solve moves a bundle onto its hallway."""
+    walks (:func:`band_offsets`) and their orientations turned back by the band's turn
+    (:func:`band_turns`), as the solve moves a bundle onto its hallway. (Their places
+    are not turned about the landmark: a landmark's cloud is a metre or two, so that
+    would move them by centimetres.)"""
     xs, ys, ps, ws = [], [], [], []
     shift = np.zeros((len(ids), 2))
+    turn = np.zeros(len(ids))
     if seg is not None and seg.bundles and ids:
         best = np.array([doc.landmark(lid).samples.best()[:2] for lid in ids])
         across = band_offsets(seg, best) - seg.offset(best)
         shift = across[:, None] * normal(seg.phi)[None, :]
+        turn = band_turns(seg, best)
     for k, lid in enumerate(ids):
         s = doc.landmark(lid).samples
         xs.append(s.x + shift[k, 0])
         ys.append(s.y + shift[k, 1])
-        ps.append(s.phi)
+        ps.append(s.phi - turn[k])
         ws.append(s.weight / s.weight.sum())
     return np.concatenate(xs), np.concatenate(ys), np.concatenate(ps), np.concatenate(ws)
 

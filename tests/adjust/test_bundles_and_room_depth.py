@@ -172,3 +172,28 @@ def test_hallways_meeting_at_a_junction_angle_are_not_a_fan():
     net = build_network(_doc(_fan(30.0)))
     assert len(net.segments) == 2
     assert all(not s.bundles for s in net.segments)
+
+
+def test_landmarks_seen_from_a_turned_band_vote_turned_back_with_it():
+    # The fanned walk (10 degrees) saw posters on both walls and placed them, and their
+    # orientations, turned with it; the corridor's own walk saw others. Turned back with
+    # their band, all vote for walls along the corridor's own walks, 2.5 m apart.
+    data = _fan(10.0)
+    a = np.radians(10.0)
+    u, n = np.array([np.cos(a), np.sin(a)]), np.array([-np.sin(a), np.cos(a)])
+    for k, st in enumerate((20.0, 30.0, 40.0, 50.0)):
+        for side in (-1, 1):
+            p = st * u + side * 1.25 * n
+            data["landmarks"].append(landmark(f"F{k}{side}", *p, a, n=40, seed=k))
+    for k, x in enumerate((5.0, 15.0)):
+        for side in (-1, 1):
+            data["landmarks"].append(landmark(f"C{k}{side}", x, side * 1.25, n=40, seed=9 + k))
+    doc = _doc(data)
+    net = build_network(doc)
+    (seg,) = net.segments
+    assigned = assign_landmarks(doc, net)
+    assert {key for key in assigned.values()} == {(seg.id, -1), (seg.id, 1)}
+    (ev,) = hallway_evidence(doc, net, assigned)
+    assert ev.source == "walls" and ev.width == pytest.approx(2.5, abs=0.3)
+    for w in ev.walls:
+        assert abs(float(np.degrees(angle_diff_pi(w.vote.line.phi, 0.0)))) < 1.0
