@@ -30,11 +30,25 @@ from floored.adjust.network import HallwayNetwork, Segment
 from floored.mapping.uncorrected import room_walks
 from floored.model import Document
 from floored.structure.clustering import cluster_offsets, cluster_orientations
-from floored.structure.lines import Line, angle_diff_pi, circular_mean_pi, normal, offsets
+from floored.structure.lines import (
+    Line,
+    angle_diff_pi,
+    circular_mean_pi,
+    direction,
+    normal,
+    offsets,
+)
 from floored.structure.voting import Vote, vote_line, vote_parallel
 
 ASSIGN_ANGLE_DEG = 20.0
 """Wall orientations of single best samples are off by up to ~10 degrees (p90 7)."""
+ROOM_ACROSS_DEG = 45.0
+"""A door turned past ``ASSIGN_ANGLE_DEG`` still belongs to a hallway whose wall its room
+walk goes across: the way in (door to the walk's middle) within this of the hallway's
+normal, so more across than along (a room beside a perpendicular hallway lies along
+it). With the sightings' errors three times the simulator's defaults
+(``sight_pos_sd=0.6,sight_phi_sd=8``), 56 of a grid's 87 doors were turned past the
+angle gate and most of their rooms left out or unreachable."""
 ASSIGN_OFFSET_M = 4.0
 """A wall within this of a walked centreline (half the widest hallway, 5 m, plus the
 across error of a single landmark, p90 ~2 m in rough inputs) belongs to that hallway."""
@@ -183,7 +197,7 @@ def assign_landmarks(doc: Document, net: HallwayNetwork) -> dict[str, tuple[str,
     for k in np.lexsort((si, li)):  # by landmark, then in the network's segment order
         i, j = int(li[k]), int(si[k])
         seg = net.segments[j]
-        if abs(float(angle_diff_pi(best[i, 2], seg.phi))) > np.radians(ASSIGN_ANGLE_DEG):
+        if not _faces(seg, best[i, 2], ways.get(doc.landmarks[i].id)):
             continue
         p = best[i : i + 1, :2]
         off = float(band_offsets(seg, p)[0])
@@ -203,6 +217,22 @@ def assign_landmarks(doc: Document, net: HallwayNetwork) -> dict[str, tuple[str,
     for i, (_, j, side) in chosen.items():
         out[doc.landmarks[i].id] = (net.segments[j].id, side)
     return out
+
+
+def _faces(seg: Segment, phi: float, way: np.ndarray | None) -> bool:
+    """Whether a landmark may be in a wall of ``seg``: its wall orientation ``phi``
+    within ``ASSIGN_ANGLE_DEG`` of the segment, or, for a door with a room walk
+    (``way``, from :func:`room_ways`, at least ``ROOM_SIDE_MIN_M`` long), its room
+    across the segment (the way in within ``ROOM_ACROSS_DEG`` of the segment's
+    normal). A door is in the wall between its hallway and its room, and its room walk
+    says where the room is better than the door's orientation estimate does."""
+    if abs(float(angle_diff_pi(phi, seg.phi))) <= np.radians(ASSIGN_ANGLE_DEG):
+        return True
+    if way is None or float(np.hypot(*way)) < ROOM_SIDE_MIN_M:
+        return False
+    along = abs(float(way @ direction(seg.phi)))
+    across = abs(float(way @ normal(seg.phi)))
+    return bool(np.degrees(np.arctan2(along, across)) <= ROOM_ACROSS_DEG)
 
 
 def room_ways(doc: Document) -> dict[str, np.ndarray]:

@@ -121,3 +121,32 @@ def test_a_wall_with_only_turned_over_doors_is_the_mirror_of_the_other():
     assert abs(door.y - 1.25) < 0.3
     (room,) = doc.map.rooms
     assert room_polygon(room).centroid.y > 2.0
+
+
+def _turned_door(phi_deg: float, room_dy: float = 4.0) -> dict:
+    """The corridor and room of ``_floor``, the door estimate on its wall but its wall
+    orientation turned ``phi_deg`` (the sightings' orientation errors)."""
+    data = _floor(1.25, room_dy=room_dy)
+    door = next(lm for lm in data["landmarks"] if lm["id"] == "D1")
+    door["samples"]["phi"] = [float(np.radians(phi_deg))] * len(door["samples"]["phi"])
+    return data
+
+
+def test_a_door_turned_past_the_angle_gate_belongs_to_the_hallway_its_room_is_across():
+    doc = parse_document(_turned_door(60.0))
+    net = build_network(doc)
+    (seg,) = net.segments
+    room_side = 1 if seg.offset(np.array([[20.0, 3.0]]))[0] > 0 else -1
+    assert assign_landmarks(doc, net)["D1"] == (seg.id, room_side)
+
+
+def test_a_turned_door_whose_room_walk_runs_along_the_hallway_is_not_its():
+    # The room walk goes along the corridor (east), not across it: a room beside
+    # another hallway, so the turned door is left out as before.
+    data = _turned_door(60.0)
+    walk = next(t for t in data["traces"] if t["id"] == "TR1")
+    pts = np.asarray(walk["points"])
+    start = pts[0]
+    walk["points"] = (start + (pts - start)[:, ::-1] * np.array([1.0, 0.1])).tolist()
+    doc = parse_document(data)
+    assert "D1" not in assign_landmarks(doc, build_network(doc))
