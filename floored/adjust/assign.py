@@ -21,7 +21,7 @@ and each wall's line voted from all its particle samples (paper IV-A-2).
 from __future__ import annotations
 
 from collections.abc import Iterable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import shapely
@@ -42,6 +42,14 @@ from floored.structure.voting import Vote, vote_line, vote_parallel
 
 ASSIGN_ANGLE_DEG = 20.0
 """Wall orientations of single best samples are off by up to ~10 degrees (p90 7)."""
+HALLWAY_WINDOW_DEG = 0.0
+"""How far from its walked direction a hallway's walls are voted (degrees; the vote's
+fine step still searches half a degree either side). The hallway network comes from
+the traces first, and the walks say a hallway's direction better than its landmarks'
+orientations do: over the 118 hallways with walls of the 30 accuracy floors, mean
+error 2.33 against 2.74 degrees, p90 4.78 against 6.19. Voted within the 8 degrees of
+a free wall, a grid hallway's walls came out 7.5 degrees off its walks, and the solve,
+which holds them parallel to the hallway, squeezed it to its 0.6 m bound."""
 ROOM_ACROSS_DEG = 45.0
 """A door turned past ``ASSIGN_ANGLE_DEG`` still belongs to a hallway whose wall its room
 walk goes across: the way in (door to the walk's middle) within this of the hallway's
@@ -146,25 +154,29 @@ def _nearest_bands(seg: Segment, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray
 def band_offsets(seg: Segment, xy: np.ndarray) -> np.ndarray:
     """Offsets of points across ``seg``, each from the walked band nearest it (among
     the bands that reach it along, ``ALONG_SLACK_M`` past their ends), as if that band
-    lay on the segment's own walks. Without bundles: the plain offsets."""
+    lay along the segment's axis at its own walks' offset (their fitted line's, halfway
+    along them), where the solve puts every band of a bundled hallway. Without
+    bundles: the plain offsets."""
     xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
     if not seg.bundles or not len(xy):
         return seg.offset(xy)
-    best, _, st = _nearest_bands(seg, xy)
-    return best + np.polyval(_bands(seg)[0][0], st)
+    best, _, _ = _nearest_bands(seg, xy)
+    coef, lo, hi = _bands(seg)[0]
+    return best + float(np.polyval(coef, 0.5 * (lo + hi)))
 
 
 def band_turns(seg: Segment, xy: np.ndarray) -> np.ndarray:
     """How far the walked band nearest each point (as :func:`band_offsets`) is turned
-    from the segment's own walks, radians (counter-clockwise positive): a landmark seen
-    from a band that the input turned is turned with it, and the solve turns the band
-    back onto the hallway. Without bundles: zeros."""
+    from the segment's axis, radians (counter-clockwise positive): a landmark seen from
+    a band that the input turned is turned with it, and the solve turns the band onto
+    the hallway's axis (the mean of its walks when they fan out, ``_walked_axis``; its
+    own walks then are turned too). Without bundles: zeros."""
     xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
     if not seg.bundles or not len(xy):
         return np.zeros(len(xy))
     _, which, _ = _nearest_bands(seg, xy)
     slopes = np.arctan([coef[0] for coef, _, _ in _bands(seg)])
-    return slopes[which] - slopes[0]
+    return slopes[which]
 
 
 def _band_reach(seg: Segment) -> float:
@@ -290,7 +302,7 @@ def _mirrored(
     wall is its mirror across the walked centreline, where the walks say the hallway's
     middle is. The walls and the width."""
     k = 0 if voters[0] else 1
-    v = vote_line(*_samples(doc, voters[k], seg), seg.phi)
+    v = vote_line(*_samples(doc, voters[k], seg), seg.phi, window_deg=HALLWAY_WINDOW_DEG)
     centre = float(offsets(*seg.centre, v.line.phi))
     mirror = Vote(Line(v.line.phi, 2.0 * centre - v.line.d), 0.0, 0, 0)
     walls = [
@@ -321,7 +333,9 @@ def hallway_evidence(
         # With no voter at all, a side votes with what it has.
         voters = [v or ids for v, (_, ids) in zip(voters, present, strict=True)]
         if len(present) == 2:
-            votes = vote_parallel([_samples(doc, ids, s) for ids in voters], s.phi)
+            votes = vote_parallel(
+                [_samples(doc, ids, s) for ids in voters], s.phi, window_deg=HALLWAY_WINDOW_DEG
+            )
             for (side, ids), v in zip(present, votes, strict=True):
                 ev.walls.append(SideWall(ids, v, s.id, side))
             d = [float(offsets(*v.line.point(0.0), s.phi)) for v in votes]
@@ -329,7 +343,7 @@ def hallway_evidence(
             ev.width, ev.width_sd, ev.source = width, width_sd(voters), "walls"
         elif present:
             side, ids = present[0]
-            v = vote_line(*_samples(doc, voters[0], s), s.phi)
+            v = vote_line(*_samples(doc, voters[0], s), s.phi, window_deg=HALLWAY_WINDOW_DEG)
             ev.walls.append(SideWall(ids, v, s.id, side))
             # The walls' distance from the walked centreline is about half the width.
             half = abs(float(offsets(*v.line.point(0.0), s.phi)) - float(offsets(*s.centre, s.phi)))
@@ -341,10 +355,27 @@ def hallway_evidence(
     )
     for e in out:
         if e.source == "traces" or not (MIN_WIDTH_M <= e.width <= MAX_WIDTH_M):
+            if e.source != "traces" and len(e.walls) == 2:
+                _spread(e, typical)
             e.width, e.width_sd = typical, WIDTH_SD_TYPICAL_M
         elif voted:  # the typical width of the floor's other votes, not of its walks
             e.width, e.width_sd = shrunk_width(e.width, e.width_sd, typical)
     return out
+
+
+def _spread(e: HallwayEvidence, width: float) -> None:
+    """Move a hallway's two voted walls, whose distance is no hallway's width, to
+    ``width`` apart about their middle. The width then falls back on the floor's
+    typical one, and walls left where they were voted would pull the solved hallway
+    to their distance anyway (grid seed 4's hallway S3: walls voted 1.16 m apart, the
+    hallway solved 0.68 m wide); their middle and orientation are kept."""
+    seg_n = normal(e.segment.phi)
+    lines = [w.vote.line for w in e.walls]
+    mid = 0.5 * sum(line.d * np.sign(float(normal(line.phi) @ seg_n)) for line in lines)
+    for w in e.walls:
+        flip = np.sign(float(normal(w.vote.line.phi) @ seg_n)) or 1.0
+        d = flip * (mid + w.side * 0.5 * width)
+        w.vote = replace(w.vote, line=Line(w.vote.line.phi, float(d)))
 
 
 def width_sd(sides: Iterable[list[str]]) -> float:

@@ -176,8 +176,9 @@ def test_hallways_meeting_at_a_junction_angle_are_not_a_fan():
 
 def test_landmarks_seen_from_a_turned_band_vote_turned_back_with_it():
     # The fanned walk (10 degrees) saw posters on both walls and placed them, and their
-    # orientations, turned with it; the corridor's own walk saw others. Turned back with
-    # their band, all vote for walls along the corridor's own walks, 2.5 m apart.
+    # orientations, turned with it; the corridor's own walk saw others. Each turned with
+    # its band onto the hallway's axis (the mean of the two walks), all vote for walls
+    # along that axis, 2.5 m apart.
     data = _fan(10.0)
     a = np.radians(10.0)
     u, n = np.array([np.cos(a), np.sin(a)]), np.array([-np.sin(a), np.cos(a)])
@@ -196,4 +197,4 @@ def test_landmarks_seen_from_a_turned_band_vote_turned_back_with_it():
     (ev,) = hallway_evidence(doc, net, assigned)
     assert ev.source == "walls" and ev.width == pytest.approx(2.5, abs=0.3)
     for w in ev.walls:
-        assert abs(float(np.degrees(angle_diff_pi(w.vote.line.phi, 0.0)))) < 1.0
+        assert abs(float(np.degrees(angle_diff_pi(w.vote.line.phi, seg.phi)))) < 1.0
