@@ -1,7 +1,8 @@
 """The simulated floors the accuracy studies run on: every building, seeds 1..N, at a
 particle count, spread over worker processes, the simulator's noise model as asked
-for, and what makes an optimised floor worse than its input. Shared by ``bench/accuracy.py``, ``bench/error_budget.py``,
-``bench/frame_estimators.py``, ``bench/robustness.py`` and ``bench/trust.py``."""
+for, and what makes an optimised floor worse than its input. Shared by
+``bench/accuracy.py``, ``bench/error_budget.py``, ``bench/frame_estimators.py``,
+``bench/robustness.py`` and ``bench/trust.py``."""
 
 from __future__ import annotations
 

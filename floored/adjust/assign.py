@@ -157,26 +157,24 @@ def band_offsets(seg: Segment, xy: np.ndarray) -> np.ndarray:
     lay along the segment's axis at its own walks' offset (their fitted line's, halfway
     along them), where the solve puts every band of a bundled hallway. Without
     bundles: the plain offsets."""
-    xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
-    if not seg.bundles or not len(xy):
-        return seg.offset(xy)
-    best, _, _ = _nearest_bands(seg, xy)
-    coef, lo, hi = _bands(seg)[0]
-    return best + float(np.polyval(coef, 0.5 * (lo + hi)))
+    return band_frame(seg, xy)[0]
 
 
-def band_turns(seg: Segment, xy: np.ndarray) -> np.ndarray:
-    """How far the walked band nearest each point (as :func:`band_offsets`) is turned
-    from the segment's axis, radians (counter-clockwise positive): a landmark seen from
-    a band that the input turned is turned with it, and the solve turns the band onto
-    the hallway's axis (the mean of its walks when they fan out, ``_walked_axis``; its
-    own walks then are turned too). Without bundles: zeros."""
+def band_frame(seg: Segment, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`band_offsets` of points, and how far the walked band nearest each is
+    turned from the segment's axis (radians, counter-clockwise positive): a landmark
+    seen from a band that the input turned is turned with it, and the solve turns the
+    band onto the hallway's axis (the mean of its walks when they fan out,
+    ``_walked_axis``; its own walks then are turned too). Without bundles: the plain
+    offsets and no turn."""
     xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
     if not seg.bundles or not len(xy):
-        return np.zeros(len(xy))
-    _, which, _ = _nearest_bands(seg, xy)
-    slopes = np.arctan([coef[0] for coef, _, _ in _bands(seg)])
-    return slopes[which]
+        return seg.offset(xy), np.zeros(len(xy))
+    best, which, _ = _nearest_bands(seg, xy)
+    bands = _bands(seg)
+    coef, lo, hi = bands[0]
+    slopes = np.arctan([c[0] for c, _, _ in bands])
+    return best + float(np.polyval(coef, 0.5 * (lo + hi))), slopes[which]
 
 
 def _band_reach(seg: Segment) -> float:
@@ -272,19 +270,18 @@ def on_its_side(doc: Document, seg: Segment, ids: list[str], side: int) -> list[
 
 def _samples(doc: Document, ids: list[str], seg: Segment | None = None) -> tuple[np.ndarray, ...]:
     """All samples of landmarks, each landmark's weights summing to one; with ``seg``,
-    each landmark's samples moved across with its walked band onto the segment's own
-    walks (:func:`band_offsets`) and their orientations turned back by the band's turn
-    (:func:`band_turns`), as the solve moves a bundle onto its hallway. (Their places
-    are not turned about the landmark: a landmark's cloud is a metre or two, so that
-    would move them by centimetres.)"""
+    each landmark's samples moved across with its walked band onto the segment's axis
+    and their orientations turned back by the band's turn (:func:`band_frame`), as the
+    solve moves a bundle onto its hallway. (Their places are not turned about the
+    landmark: a landmark's cloud is a metre or two, so that would move them by
+    centimetres.)"""
     xs, ys, ps, ws = [], [], [], []
     shift = np.zeros((len(ids), 2))
     turn = np.zeros(len(ids))
     if seg is not None and seg.bundles and ids:
         best = np.array([doc.landmark(lid).samples.best()[:2] for lid in ids])
-        across = band_offsets(seg, best) - seg.offset(best)
-        shift = across[:, None] * normal(seg.phi)[None, :]
-        turn = band_turns(seg, best)
+        offs, turn = band_frame(seg, best)
+        shift = (offs - seg.offset(best))[:, None] * normal(seg.phi)[None, :]
     for k, lid in enumerate(ids):
         s = doc.landmark(lid).samples
         xs.append(s.x + shift[k, 0])
@@ -370,11 +367,11 @@ def _spread(e: HallwayEvidence, width: float) -> None:
     to their distance anyway (grid seed 4's hallway S3: walls voted 1.16 m apart, the
     hallway solved 0.68 m wide); their middle and orientation are kept."""
     seg_n = normal(e.segment.phi)
-    lines = [w.vote.line for w in e.walls]
-    mid = 0.5 * sum(line.d * np.sign(float(normal(line.phi) @ seg_n)) for line in lines)
-    for w in e.walls:
-        flip = np.sign(float(normal(w.vote.line.phi) @ seg_n)) or 1.0
-        d = flip * (mid + w.side * 0.5 * width)
+    # Each line's offset along the segment's normal (a line's own normal may point back).
+    flips = [1.0 if float(normal(w.vote.line.phi) @ seg_n) >= 0 else -1.0 for w in e.walls]
+    mid = 0.5 * sum(f * w.vote.line.d for f, w in zip(flips, e.walls, strict=True))
+    for f, w in zip(flips, e.walls, strict=True):
+        d = f * (mid + w.side * 0.5 * width)
         w.vote = replace(w.vote, line=Line(w.vote.line.phi, float(d)))
 
 

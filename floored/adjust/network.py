@@ -71,9 +71,9 @@ class NetworkParams:
     bundle_overlap: float = 0.5
     """... overlapping along at least this share of the shorter one's length."""
     fan_start_m: float = 3.0
-    """Two segments whose ends come this close (about a hallway's width: walks leaving
-    one place) and that part at less than ``min_junction_deg`` are one hallway fanned
-    out by the input, or that cross there (:func:`_meets_shallow`)."""
+    """Two segments at less than ``min_junction_deg`` whose centrelines or walks come
+    this close (about a hallway's width: they cross, or one leaves from the other) are
+    one hallway that the input turned apart (:func:`_meets_shallow`)."""
     room_depth_quantile: float = 0.1
     """... or closer than a hallway width plus the smaller side of the floor's smaller
     rooms (this quantile of its room walks' short sides, :func:`shallow_room_depth`),
@@ -371,13 +371,15 @@ def _maybe_parallel(
     return out
 
 
-def _bundle_of(a: Segment, b: Segment, params: NetworkParams, limit: float) -> bool:
-    """Whether the shorter ``b`` is a bundle of ``a``: parallel, within ``limit`` of its
-    axis, overlapping along at least ``bundle_overlap`` of ``b``'s length; or meeting
-    it at a shallow angle (:func:`_meets_shallow`)."""
+def _bundle_kind(a: Segment, b: Segment, params: NetworkParams, limit: float) -> str | None:
+    """Whether the shorter ``b`` is a bundle of ``a``, overlapping along at least
+    ``bundle_overlap`` of its length: "parallel" (within ``limit`` of ``a``'s axis),
+    "shallow" (meeting it at a shallow angle, :func:`_meets_shallow`), or None."""
     if a.overlap_of(b) < params.bundle_overlap * b.length:
-        return False
-    return _parallel_within(a, b, params, limit) or _meets_shallow(a, b, params, limit)
+        return None
+    if _parallel_within(a, b, params, limit):
+        return "parallel"
+    return "shallow" if _meets_shallow(a, b, params, limit) else None
 
 
 def _meets_shallow(a: Segment, b: Segment, params: NetworkParams, limit: float) -> bool:
@@ -486,9 +488,10 @@ def _merge_bundles(
                 if j == i or j in gone or segments[j].length > a.length:
                     continue
                 b = segments[j]
-                if not _bundle_of(a, b, params, limit):
+                kind = _bundle_kind(a, b, params, limit)
+                if kind is None:
                     continue
-                if not _parallel_within(a, b, params, limit):
+                if kind == "shallow":
                     fanned.add(i)
                 a.bundles += [b.points, *b.bundles]
                 a.runs += b.runs
