@@ -44,11 +44,23 @@ def trace_polygon(points: np.ndarray) -> Polygon:
     return poly
 
 
+def local_float32(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Points as float32 relative to their first point, and that point (float64).
+
+    OpenCV's geometry takes float32, whose resolution at a site grid's coordinates is
+    coarse (0.5 m at a UTM northing of 5,400 km): in local coordinates it is below a
+    micrometre for any room."""
+    p = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    origin = p[0].copy()
+    return (p - origin).astype(np.float32), origin
+
+
 def min_area_rect(points: np.ndarray) -> tuple[np.ndarray, float]:
     """The minimum-area rotated rectangle around points: corners (4, 2) and area."""
-    rect = cv2.minAreaRect(np.asarray(points, dtype=np.float32))
+    local, origin = local_float32(points)
+    rect = cv2.minAreaRect(local)
     (w, h) = rect[1]
-    corners = cv2.boxPoints(rect).astype(np.float64)
+    corners = cv2.boxPoints(rect).astype(np.float64) + origin
     return corners, float(w * h)
 
 
@@ -78,8 +90,9 @@ def fit_room_shape(
     area = trace_polygon(pts).area
     corners, rect_area = min_area_rect(pts)
     r_rec = area / rect_area if rect_area > 0 else 0.0
-    (cx, cy), radius = cv2.minEnclosingCircle(np.asarray(pts, dtype=np.float32))
-    cx, cy, radius = float(cx), float(cy), float(radius)
+    local, origin = local_float32(pts)
+    (cx, cy), radius = cv2.minEnclosingCircle(local)
+    cx, cy, radius = float(cx) + origin[0], float(cy) + origin[1], float(radius)
     r_cir = area / (math.pi * radius**2) if radius > 0 else 0.0
     edge = corners[1] - corners[0]
     angle = math.degrees(math.atan2(edge[1], edge[0]))
@@ -170,15 +183,18 @@ def _robust_line(seg: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """A robust line (centre, direction) through a stretch of walk: OpenCV's fitLine with
     the Welsch M-estimator, refitted to the points within 0.25 m of it, so a detour round
     furniture does not tilt the wall it runs along as a least-squares fit would."""
-    pts = seg.astype(np.float32)
+    local, origin = local_float32(seg)
+    pts = local
     for _ in range(3):  # then refit to the points that lie on the wall found
-        vx, vy, x0, y0 = cv2.fitLine(pts, cv2.DIST_WELSCH, 0, 0.01, 0.01).ravel()
-        resid = np.abs((seg[:, 0] - x0) * vy - (seg[:, 1] - y0) * vx)
-        inliers = seg[resid <= 0.25].astype(np.float32)
+        vx, vy, x0, y0 = (
+            float(v) for v in cv2.fitLine(pts, cv2.DIST_WELSCH, 0, 0.01, 0.01).ravel()
+        )
+        resid = np.abs((local[:, 0] - x0) * vy - (local[:, 1] - y0) * vx)
+        inliers = local[resid <= 0.25]
         if len(inliers) < 3 or len(inliers) == len(pts):
             break
         pts = inliers
-    return np.array([x0, y0], dtype=np.float64), np.array([vx, vy], dtype=np.float64)
+    return np.array([x0, y0]) + origin, np.array([vx, vy], dtype=np.float64)
 
 
 def _refit_corners(p: np.ndarray, corners: list[int]) -> np.ndarray:
