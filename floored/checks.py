@@ -24,7 +24,13 @@ import shapely.errors
 from shapely.geometry import LineString, Point
 from shapely.geometry.base import BaseGeometry
 
-from floored.geometry import hallway_polygon, intersection, polygon_parts, room_polygon, union
+from floored.geometry import (
+    hallway_polygon,
+    overlay_intersection,
+    polygon_parts,
+    room_polygon,
+    union,
+)
 from floored.model import Document, FloorMap
 
 ERROR = "error"
@@ -285,15 +291,8 @@ def _landmark_moves(doc: Document, plan: FloorMap, problems: list[Problem]) -> t
 
 def _intersections(a: np.ndarray, b: np.ndarray | BaseGeometry) -> np.ndarray:
     """Element-wise a & b, robust to GEOS topology errors on near-degenerate rings
-    (retried one by one with :func:`floored.geometry.intersection`)."""
-    try:
-        return shapely.intersection(a, b)
-    except shapely.errors.GEOSException:
-        bs = np.broadcast_to(np.asarray(b, dtype=object), a.shape)
-        out = np.empty(len(a), dtype=object)
-        for k, (ga, gb) in enumerate(zip(a, bs)):
-            out[k] = intersection(ga, gb)
-        return out
+    (:func:`floored.geometry.overlay_intersection`)."""
+    return overlay_intersection(a, b)
 
 
 def _room_overlaps(rooms: np.ndarray, ids: list[str], problems: list[Problem]) -> int:

@@ -114,15 +114,47 @@ def circle_ring(cx: float, cy: float, r: float, n: int = 72) -> np.ndarray:
     return np.column_stack([cx + r * np.cos(a), cy + r * np.sin(a)])
 
 
+Geometries = BaseGeometry | np.ndarray
+"""One geometry, or a numpy array of them (shapely's vectorised operations)."""
+
+
+def repaired(geoms: Geometries) -> Geometries:
+    """Geometries made valid, polygons as polygons: GEOS's "structure" repair with the
+    collapsed parts dropped (its default "linework" repair can turn a polygon into a
+    collection of polygons and lines, which no overlay takes)."""
+    return shapely.make_valid(geoms, method="structure", keep_collapsed=False)
+
+
+def _overlay(op, a: Geometries, b: Geometries) -> Geometries:  # noqa: ANN001
+    """``op`` (a shapely set operation) of a and b, elementwise for arrays; on a GEOS
+    topology error, of both repaired, and then on ``UNION_GRID_M`` (snap-rounding, which
+    nodes every intersection). GEOS's own buffers are not always valid (a mitre buffer
+    of a room with a spike crossed itself, on a simulated grid), and one failed pair
+    failed the whole solve of a cue."""
+    try:
+        return op(a, b)
+    except shapely.errors.GEOSException:
+        a, b = repaired(a), repaired(b)
+    try:
+        return op(a, b)
+    except shapely.errors.GEOSException:
+        return op(a, b, grid_size=UNION_GRID_M)
+
+
+def overlay_intersection(a: Geometries, b: Geometries) -> Geometries:
+    """a & b, elementwise for arrays, robust to invalid or nearly coincident outlines."""
+    return _overlay(shapely.intersection, a, b)
+
+
+def overlay_difference(a: Geometries, b: Geometries) -> Geometries:
+    """a - b, elementwise for arrays, robust as :func:`overlay_intersection`."""
+    return _overlay(shapely.difference, a, b)
+
+
 def intersection(a: BaseGeometry, b: BaseGeometry) -> BaseGeometry:
     """a & b, robust to the near-degenerate rings that rotated and buffered outlines
-    produce: on a GEOS topology error both are snapped to a millimetre grid."""
-    try:
-        return a.intersection(b)
-    except shapely.errors.GEOSException:
-        a = shapely.set_precision(shapely.make_valid(a), 1e-3)
-        b = shapely.set_precision(shapely.make_valid(b), 1e-3)
-        return a.intersection(b)
+    produce (:func:`overlay_intersection`)."""
+    return overlay_intersection(a, b)
 
 
 def intersection_area(a: BaseGeometry, b: BaseGeometry) -> float:

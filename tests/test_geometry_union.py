@@ -1,13 +1,18 @@
 """checked_union: GEOS's floating overlay where it provably kept every input, the
-gridded union where it did not."""
+gridded union where it did not; overlays that repair what GEOS cannot node."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
+import numpy as np
 import shapely
 from shapely.geometry import LineString, box
 
 from floored import geometry
 from floored.geometry import checked_union, union
+
+DATA = Path(__file__).parent / "data"
 
 
 def _walks() -> list:
@@ -37,3 +42,14 @@ def test_a_floating_union_that_drops_an_area_is_not_taken(monkeypatch) -> None:
     walks = _walks()
     assert checked_union(walks).intersects(walks[-1])
     assert checked_union(walks).equals(union(walks))
+
+
+def test_an_overlay_with_an_invalid_buffer_is_repaired_not_raised() -> None:
+    """GEOS's mitre buffer of this room (from a simulated grid) crosses itself, and the
+    floating overlay of its outline with it failed the whole solve of the walls cue."""
+    room = shapely.from_wkt((DATA / "grid-room-mitre-buffer.wkt").read_text())
+    near = shapely.buffer(room, 0.005, join_style="mitre")
+    meet = geometry.overlay_intersection(room.exterior, near)  # the room's own walls
+    assert abs(meet.length - room.exterior.length) < 0.01
+    pieces = geometry.overlay_difference(np.array([room, near]), np.array([near, room]))
+    assert all(p.is_valid for p in pieces) and pieces[1].area < 1.0

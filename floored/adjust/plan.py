@@ -33,7 +33,15 @@ from floored.adjust.network import HallwayNetwork
 from floored.adjust.room_rows import with_room_rows
 from floored.adjust.solver import HallwayFit, LandmarkEvidence, Solution
 from floored.adjust.uncertainty import standard_errors
-from floored.geometry import exterior_ring, polygon_parts, ring_polygon, room_polygon, union
+from floored.geometry import (
+    exterior_ring,
+    overlay_difference,
+    overlay_intersection,
+    polygon_parts,
+    ring_polygon,
+    room_polygon,
+    union,
+)
 from floored.mapping.uncorrected import SIMPLIFY, best_estimates, room_walks
 from floored.model import (
     Circle,
@@ -421,7 +429,7 @@ def _walked_rest(
         return []
     rest = union(pieces)
     if not covered.is_empty:
-        rest = rest.difference(covered)
+        rest = overlay_difference(rest, covered)
     out = []
     for k, part in enumerate(polygon_parts(rest.simplify(SIMPLIFY)), start=1):
         if part.area < 0.5:
@@ -509,7 +517,9 @@ def _kept_area(room: Room | None, hallways: shapely.Geometry) -> float:
     if room is None:
         return -1.0
     poly = room_polygon(room)
-    return float(poly.area - (poly.intersection(hallways).area if not hallways.is_empty else 0))
+    return float(
+        poly.area - (overlay_intersection(poly, hallways).area if not hallways.is_empty else 0)
+    )
 
 
 def _placed(
@@ -555,8 +565,8 @@ def _placed(
         )
         if others is None:
             return Room(room_id, exterior_ring(poly), "polygon", door.id)
-        in_hall = poly.intersection(hallways).area if not hallways.is_empty else 0.0
-        in_rooms = poly.intersection(others).area if not others.is_empty else 0.0
+        in_hall = overlay_intersection(poly, hallways).area if not hallways.is_empty else 0.0
+        in_rooms = overlay_intersection(poly, others).area if not others.is_empty else 0.0
         key = (not entered(poly, hallways, door_xy, in_hall), round(in_hall + in_rooms, 3), k)
         if best is None or key < best[0]:
             best = (key, poly)
@@ -673,7 +683,10 @@ def _entries(
         poly = room_polygon(again)
         if not entered(poly, halls, place):
             continue
-        if not others.is_empty and poly.intersection(others).area > ENTRY_OVERLAP * poly.area:
+        if (
+            not others.is_empty
+            and overlay_intersection(poly, others).area > ENTRY_OVERLAP * poly.area
+        ):
             continue
         rooms[k], polys[k] = again, poly
         if place is not here:
@@ -732,7 +745,7 @@ def _rooms_onto_hallways(
         for dx, dy, with_door in shifts:
             moved = shapely.affinity.translate(poly, dx, dy)
             near = [polys[j] for j in {*tree.query(moved).tolist(), *moved_ones} if j != k]
-            parts = polygon_parts(moved.difference(union([*near, hallways])))
+            parts = polygon_parts(overlay_difference(moved, union([*near, hallways])))
             if not parts or moved.area - parts[0].area > ENTRY_OVERLAP * moved.area:
                 continue
             if parts[0].distance(hallways) > DOOR_MEET_M:
@@ -777,7 +790,7 @@ def _doors_onto_rooms(
         if poly.distance(here) <= DOOR_REACH_M and hallways.distance(here) <= DOOR_REACH_M:
             continue
         grown = hallways.buffer(DOOR_MEET_M) if grown is None else grown
-        meet = poly.boundary.intersection(grown)
+        meet = overlay_intersection(poly.boundary, grown)
         if meet.is_empty:
             continue
         _, to = nearest_points(here, meet)

@@ -48,7 +48,7 @@ from shapely.geometry.polygon import orient
 
 from floored.adjust.constraints import Constraint, RoomRow
 from floored.adjust.solver import HallwayFit
-from floored.geometry import exterior_ring, room_polygon
+from floored.geometry import exterior_ring, overlay_intersection, room_polygon
 from floored.model import Room
 from floored.structure.room_set import ArrangedRooms, arrange_rooms
 from floored.structure.rooms import entered
@@ -77,7 +77,7 @@ def along_extent(st: np.ndarray) -> tuple[float, float]:
     starts, ends = [], []
     for f in EXTENT_AT:
         t = lo_t + f * (hi_t - lo_t)
-        cut = ring.intersection(shapely.LineString([(s_lo, t), (s_hi, t)]))
+        cut = overlay_intersection(ring, shapely.LineString([(s_lo, t), (s_hi, t)]))
         if not cut.is_empty:
             x0, _, x1, _ = cut.bounds
             starts.append(x0)

@@ -43,7 +43,13 @@ from shapely.geometry.base import BaseGeometry
 from shapely.geometry.polygon import orient
 from shapely.ops import split
 
-from floored.geometry import exterior_ring, polygon_parts, room_polygon
+from floored.geometry import (
+    exterior_ring,
+    overlay_difference,
+    overlay_intersection,
+    polygon_parts,
+    room_polygon,
+)
 from floored.model import Circle, Room
 
 DOOR_REACH_M = 0.6
@@ -206,7 +212,7 @@ def _trim_hallways(s: _Set, halls: list[Polygon]) -> None:
     hit, hall = shapely.STRtree(halls).query(s.geoms, predicate="intersects")
     halls_arr = np.asarray(halls, dtype=object)
     # Only real overlaps: a room merely touching a hallway is left exactly as it is.
-    real = shapely.area(shapely.intersection(s.geoms[hit], halls_arr[hall])) > _EPS_M2
+    real = shapely.area(overlay_intersection(s.geoms[hit], halls_arr[hall])) > _EPS_M2
     hit, hall = hit[real], hall[real]
     if len(hit) == 0:
         return
@@ -217,7 +223,7 @@ def _trim_hallways(s: _Set, halls: list[Polygon]) -> None:
     g = s.geoms.copy()
     for r in range(int(rank.max()) + 1):
         sel = rank == r
-        g[hit[sel]] = shapely.difference(g[hit[sel]], halls_arr[hall[sel]])
+        g[hit[sel]] = overlay_difference(g[hit[sel]], halls_arr[hall[sel]])
     s.lose(rooms, _pick_all(g[rooms], s.doors[rooms]), [HALLWAY] * len(rooms))
 
 
@@ -228,7 +234,7 @@ def _overlapping_pairs(geoms: np.ndarray) -> np.ndarray:
     a, b = shapely.STRtree(geoms).query(geoms, predicate="intersects")
     keep = a < b
     a, b = a[keep], b[keep]
-    areas = shapely.area(shapely.intersection(geoms[a], geoms[b]))
+    areas = shapely.area(overlay_intersection(geoms[a], geoms[b]))
     real = areas > _EPS_M2
     a, b, areas = a[real], b[real], np.round(areas[real], 9)
     order = np.lexsort((b, a, -areas))
@@ -252,7 +258,7 @@ def _rounds(pairs: np.ndarray, n: int) -> list[np.ndarray]:
 def _cut(s: _Set, ia: np.ndarray, ib: np.ndarray) -> None:
     """Split the overlaps of pairs of rooms (``ia`` sort before ``ib``; no room twice)."""
     ga, gb = s.geoms[ia], s.geoms[ib]
-    o = shapely.intersection(ga, gb)
+    o = overlay_intersection(ga, gb)
     live = shapely.area(o) > _EPS_M2
     ia, ib, ga, gb, o = ia[live], ib[live], ga[live], gb[live], o[live]
     if len(ia) == 0:
@@ -264,8 +270,8 @@ def _cut(s: _Set, ia: np.ndarray, ib: np.ndarray) -> None:
     nested = np.maximum(share_a, share_b) >= NESTED
     b_in = nested & ((share_b > share_a) | ((share_b == share_a) & (area_b <= area_a)))
     a_in = nested & ~b_in
-    new_b[b_in] = shapely.difference(gb[b_in], o[b_in])
-    new_a[a_in] = shapely.difference(ga[a_in], o[a_in])
+    new_b[b_in] = overlay_difference(gb[b_in], o[b_in])
+    new_a[a_in] = overlay_difference(ga[a_in], o[a_in])
     sp = np.flatnonzero(~nested)
     if len(sp):
         ga_, gb_, o_ = ga[sp], gb[sp], o[sp]
@@ -284,12 +290,12 @@ def _cut(s: _Set, ia: np.ndarray, ib: np.ndarray) -> None:
             options = [(lose_a[k], lose_b[k]), (_EMPTY, both), (both, _EMPTY)]
             lost = [_doors_lost(s, a, la) + _doors_lost(s, b, lb) for la, lb in options]
             lose_a[k], lose_b[k] = options[int(np.argmin(lost))]
-        na, nb = shapely.difference(ga[sp], lose_a), shapely.difference(gb[sp], lose_b)
+        na, nb = overlay_difference(ga[sp], lose_a), overlay_difference(gb[sp], lose_b)
         # Where a half would punch a hole in a room, it keeps the whole overlap instead.
         hole_a = _has_hole(na)
         hole_b = ~hole_a & _has_hole(nb)
-        na[hole_a], nb[hole_a] = ga[sp][hole_a], shapely.difference(gb[sp][hole_a], o[sp][hole_a])
-        nb[hole_b], na[hole_b] = gb[sp][hole_b], shapely.difference(ga[sp][hole_b], o[sp][hole_b])
+        na[hole_a], nb[hole_a] = ga[sp][hole_a], overlay_difference(gb[sp][hole_a], o[sp][hole_a])
+        nb[hole_b], na[hole_b] = gb[sp][hole_b], overlay_difference(ga[sp][hole_b], o[sp][hole_b])
         new_a[sp], new_b[sp] = na, nb
     names = [r.id for r in s.rooms]
     s.lose(ia, _pick_all(new_a, s.doors[ia]), [names[k] for k in ib])
@@ -380,10 +386,10 @@ def _give(g: np.ndarray, o: np.ndarray, side: np.ndarray, past: np.ndarray) -> n
     """What rooms ``g`` give up on the far ``side`` of their cuts: their part of the
     overlap ``o`` there, or all of themselves there when that is only the overlap and
     thin caps past its ends (see ``CAP_M``)."""
-    out = shapely.intersection(o, side)
+    out = overlay_intersection(o, side)
     near = np.flatnonzero(past <= CAP_M)
     if len(near):
-        whole = shapely.intersection(g[near], side[near])
+        whole = overlay_intersection(g[near], side[near])
         caps = shapely.area(whole) - shapely.area(out[near])
         thin = caps <= CAP_M * past[near] + _EPS_M2
         out[near[thin]] = whole[thin]
@@ -436,7 +442,7 @@ def _doors_lost(s: _Set, k: int, gone: BaseGeometry) -> int:
     before = g.distance(door)
     if before > DOOR_REACH_M or gone.distance(door) > before + DOOR_MOVE_M:
         return 0
-    return int(g.difference(gone).distance(door) > before + DOOR_MOVE_M)
+    return int(overlay_difference(g, gone).distance(door) > before + DOOR_MOVE_M)
 
 
 def _has_hole(g: np.ndarray) -> np.ndarray:
@@ -593,7 +599,7 @@ def _shared_walls(s: _Set) -> list[tuple[str, str]]:
     a, b = shapely.STRtree(near).query(near, predicate="intersects")
     sel = a < b
     a, b = a[sel], b[sel]
-    lengths = shapely.length(shapely.intersection(shapely.get_exterior_ring(geoms[a]), near[b]))
+    lengths = shapely.length(overlay_intersection(shapely.get_exterior_ring(geoms[a]), near[b]))
     ids = [r.id for r in s.rooms]
     pairs = {tuple(sorted((ids[i], ids[j]))) for i, j, n in zip(a, b, lengths) if n > SHARED_WALL_M}
     return sorted(pairs)

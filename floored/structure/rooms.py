@@ -17,7 +17,7 @@ from shapely import affinity
 from shapely.geometry import Point, Polygon
 from shapely.geometry.base import BaseGeometry
 
-from floored.geometry import exterior_ring, polygon_parts
+from floored.geometry import exterior_ring, overlay_difference, overlay_intersection, polygon_parts
 from floored.model import Circle, Room
 from floored.structure.shapes import ShapeFit
 
@@ -142,7 +142,7 @@ def _overlap_area(moved: Polygon, area: BaseGeometry) -> float:
     ``area`` is usually prepared, which makes that test cheap)."""
     if area.is_empty or not area.intersects(moved):
         return 0.0
-    return float(moved.intersection(area).area)
+    return float(overlay_intersection(moved, area).area)
 
 
 def entered(
@@ -154,7 +154,7 @@ def entered(
     door = Point(float(door_xy[0]), float(door_xy[1]))
     if hallways.is_empty or in_hall == 0.0:
         return room.distance(door) <= DOOR_REACH_M
-    rest = room.difference(hallways)
+    rest = overlay_difference(room, hallways)
     if rest.is_empty or room.area <= 0:
         return False
     kept = sum(p.area for p in polygon_parts(rest) if p.distance(door) <= DOOR_REACH_M)
