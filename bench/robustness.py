@@ -2,11 +2,15 @@
 problem counted.
 
 Run: ``python bench/robustness.py [--seeds 30] [--first 100] [--particles 100]
-[--rough 1] [--noise FIELD=VALUE,...] [--workers 2]``. Simulates every building of
+[--rough 1] [--noise FIELD=VALUE,...] [--turn DEG] [--shift X,Y] [--densify K]
+[--thin K] [--repeat K] [--workers 2]``. Simulates every building of
 ``floored.sim.buildings`` for seeds FIRST..FIRST+SEEDS-1 (rougher inputs at fewer
 particles; ``--rough K`` multiplies the phone's and the sightings' errors by K, and
 ``--noise`` sets any field of ``floored/sim/noise.py``, for floors whose noise is not
-the one the defaults were measured on), runs the whole pipeline in process on each
+the one the defaults were measured on; ``--turn``, ``--shift``, ``--densify``,
+``--thin`` and ``--repeat`` write the same floor the way another generator might,
+``floored.sim.rewrite``: turned, in site coordinates, its walks written K times as
+often, every K-th point only, or each point K times), runs the whole pipeline in process on each
 (every loaded cue, its defaults), and counts per building: cues that failed or were
 rolled back (the pipeline contains them, so a crash is a failed cue, and the floor is
 left without that cue's structure), the plan's own checks afterwards (overlapping room
@@ -26,13 +30,14 @@ import sys
 import time
 from collections import defaultdict
 from multiprocessing import Pool
+from typing import Any
 
 from floor_set import noise_fields, noise_model, worse
 
 
-def one(job: tuple[str, int, int, dict[str, float]]) -> dict:
+def one(job: tuple[str, int, int, dict[str, float], dict[str, Any]]) -> dict:
     """Simulate and optimise one floor; what went wrong with it."""
-    building, seed, particles, noise = job
+    building, seed, particles, noise, how = job
     from floored.checks import check_plan
     from floored.evaluate import evaluate_map
     from floored.io.native import parse_document
@@ -45,7 +50,7 @@ def one(job: tuple[str, int, int, dict[str, float]]) -> dict:
     data = simulate(
         BUILDINGS[building](), seed=seed, n_particles=particles, noise=noise_model(noise)
     )
-    doc = parse_document(data)
+    doc = parse_document(rewritten(data, how))
     before = evaluate_map(build_uncorrected_map(doc), doc.truth)
     start = time.perf_counter()
     report = optimize(doc, Registry.discover())
@@ -66,6 +71,17 @@ def one(job: tuple[str, int, int, dict[str, float]]) -> dict:
     }
 
 
+def rewritten(data: dict[str, Any], how: dict[str, Any]) -> dict[str, Any]:
+    """The simulated document written as ``how`` says (``floored.sim.rewrite``)."""
+    from floored.sim import rewrite
+
+    if how["turn"] or how["shift"] != (0.0, 0.0):
+        data = rewrite.turned(data, how["turn"], how["shift"])
+    data = rewrite.densified(data, how["densify"])
+    data = rewrite.thinned(data, how["thin"])
+    return rewrite.repeated(data, how["repeat"])
+
+
 def main() -> None:
     from floored.sim.buildings import BUILDINGS
 
@@ -75,11 +91,19 @@ def main() -> None:
     parser.add_argument("--particles", type=int, default=100)
     parser.add_argument("--rough", type=float, default=1.0, help="phone and sighting errors x K")
     parser.add_argument("--noise", default="", help="simulator noise fields, e.g. pdr_scale_sd=0")
+    parser.add_argument("--turn", type=float, default=0.0, help="degrees, about the origin")
+    parser.add_argument("--shift", default="0,0", help="metres, after the turn: X,Y")
+    parser.add_argument("--densify", type=int, default=1, help="walks written K times as often")
+    parser.add_argument("--thin", type=int, default=1, help="every K-th walk point only")
+    parser.add_argument("--repeat", type=int, default=1, help="each walk point K times")
     parser.add_argument("--workers", type=int, default=2)
     args = parser.parse_args()
     noise = noise_fields(args.noise, args.rough)
+    sx, sy = (float(v) for v in args.shift.split(","))
+    how = {"turn": args.turn, "shift": (sx, sy), "densify": args.densify, "thin": args.thin}
+    how["repeat"] = args.repeat
     jobs = [
-        (b, s, args.particles, noise)
+        (b, s, args.particles, noise, how)
         for s in range(args.first, args.first + args.seeds)
         for b in sorted(BUILDINGS)
     ]
@@ -125,6 +149,8 @@ def main() -> None:
         f"{total['seconds'] / max(total['floors'], 1):.2f} |"
     )
     setting = ", ".join(f"{k}={v:g}" for k, v in noise.items()) or "default noise"
+    written = [f"{k} {v}" for k, v in how.items() if v not in (0.0, 1, (0.0, 0.0))]
+    setting += "; written " + ", ".join(written) if written else ""
     print(
         f"\n{args.particles} particles, seeds {args.first}-{args.first + args.seeds - 1}, {setting}"
     )

@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 from types import SimpleNamespace
 
+import numpy as np
 import pytest
 
 from floored.sim.noise import NoiseModel
@@ -61,3 +62,16 @@ def test_rough_noise_multiplies_the_phones_errors_only(bench):
     assert named["gyro_white_sd"] == 0.5
     with pytest.raises(SystemExit, match="unknown field 'nope'"):
         floor_set.noise_fields("nope=1")
+
+
+def test_the_sweep_writes_each_floor_as_asked(bench):
+    robustness, _ = bench
+    data = {
+        "landmarks": [],
+        "traces": [{"id": "T1", "kind": "hallway", "points": [[0.0, 0.0], [1.0, 0.0]]}],
+    }
+    plain = {"turn": 0.0, "shift": (0.0, 0.0), "densify": 1, "thin": 1, "repeat": 1}
+    assert robustness.rewritten(data, plain) == data
+    how = {**plain, "turn": 90.0, "shift": (10.0, 0.0), "densify": 2}
+    points = robustness.rewritten(data, how)["traces"][0]["points"]
+    assert np.allclose(points, [[10.0, 0.0], [10.0, 0.5], [10.0, 1.0]])

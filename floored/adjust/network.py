@@ -36,8 +36,12 @@ from floored.structure.strip import Strip
 class NetworkParams:
     """How walks become segments, junctions and nodes."""
 
-    smooth_steps: int = 5
-    """Moving-average window (steps) that takes the hand swing out before splitting."""
+    smooth_m: float = 2.8
+    """Moving-average window (metres of walk) that takes the hand swing out before
+    splitting: four steps of 0.7 m. In metres, not points, so that a walk written at
+    every step, at 10 Hz or every few metres is smoothed alike (five points, as it was,
+    span 2.8 m of a walk written at every step, a fifth of that of one written five
+    times as densely, and 8.4 m of one written every third step)."""
     simplify_m: float = 1.0
     """Ramer-Douglas-Peucker tolerance: a walk bends this far from a straight run only at
     a turn (lateral wander in a 2.5 m hallway stays well below it)."""
@@ -201,15 +205,16 @@ def rdp_indices(points: np.ndarray, tolerance: float) -> list[int]:
     return [int(i) for i in np.flatnonzero(keep)]
 
 
-def _smooth(points: np.ndarray, window: int) -> np.ndarray:
-    """Moving average along a walk, shrinking the window at its ends."""
-    if window <= 1 or len(points) < 3:
+def _smooth(points: np.ndarray, span_m: float) -> np.ndarray:
+    """Moving average along a walk over the points within ``span_m`` / 2 of arc length
+    either side, the window shrinking at its ends."""
+    if span_m <= 0 or len(points) < 3:
         return points
-    half = window // 2
+    s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(points, axis=0).T))])
     c = np.cumsum(np.vstack([np.zeros((1, 2)), points]), axis=0)
-    idx = np.arange(len(points))
-    lo = np.maximum(idx - half, 0)
-    hi = np.minimum(idx + half + 1, len(points))
+    eps = 1e-9 * max(1.0, float(s[-1]))  # a point exactly at the edge is in
+    lo = np.searchsorted(s, s - span_m / 2 - eps, side="left")
+    hi = np.searchsorted(s, s + span_m / 2 + eps, side="right")
     return (c[hi] - c[lo]) / (hi - lo)[:, None]
 
 
@@ -230,7 +235,7 @@ def walk_runs(doc: Document, params: NetworkParams) -> tuple[list[_Run], np.ndar
         if t.kind != "hallway" or len(t.points) < 2:
             continue
         raw = np.asarray(t.points, dtype=np.float64)
-        smooth = _smooth(raw, params.smooth_steps)
+        smooth = _smooth(raw, params.smooth_m)
         cut = rdp_indices(smooth, params.simplify_m)
         used = np.zeros(len(raw), dtype=bool)
         for i, j in zip(cut[:-1], cut[1:], strict=True):

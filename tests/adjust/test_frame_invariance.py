@@ -1,20 +1,21 @@
-"""The plan does not depend on the frame the input was written in.
+"""The plan does not depend on how the input was written down.
 
 Another generator, or a site survey in projected coordinates, may give the same floor
-turned by any angle and far from the origin. Nothing in the cues or the solve may
-assume axis-aligned buildings or coordinates near zero: the plan of the turned and
-shifted input, moved back, is the plan of the input.
+turned by any angle and far from the origin, its walks written at every step or many
+times a second (``floored.sim.rewrite``). Nothing in the cues or the solve may assume
+axis-aligned buildings, coordinates near zero or a point per step: the plan of the
+turned and shifted input, moved back, is the plan of the input, and denser walks walk
+the same hallways.
 """
 
 from __future__ import annotations
 
 import copy
-from typing import Any
 
 import numpy as np
 import pytest
-from shapely.geometry import Polygon
 
+from floored.adjust.network import NetworkParams, build_network
 from floored.builtin_cues.corners import RightAngleCorners
 from floored.builtin_cues.rooms import RoomShapes
 from floored.builtin_cues.walls import CollinearWalls
@@ -24,41 +25,12 @@ from floored.model.transform import transform_map
 from floored.pipeline import optimize
 from floored.registry import Registry
 from floored.sim.buildings import BUILDINGS
+from floored.sim.rewrite import densified, turned
 from floored.sim.simulate import simulate
+from floored.structure.lines import angle_diff_pi
 
 TURN_DEG = 17.0
 SHIFT = (500_000.0, 5_400_000.0)  # a UTM easting and northing
-
-
-def _turned(raw: dict[str, Any], degrees: float, shift: tuple[float, float]) -> dict[str, Any]:
-    """The document turned by ``degrees`` about the origin, then moved by ``shift``."""
-    out = copy.deepcopy(raw)
-    a = np.radians(degrees)
-    c, s = np.cos(a), np.sin(a)
-
-    def move(x: Any, y: Any) -> tuple[list[float], list[float]]:
-        x, y = np.asarray(x, float), np.asarray(y, float)
-        return (c * x - s * y + shift[0]).tolist(), (s * x + c * y + shift[1]).tolist()
-
-    def move_points(points: list) -> list:
-        p = np.asarray(points, float).reshape(-1, 2)
-        xs, ys = move(p[:, 0], p[:, 1])
-        return [list(q) for q in zip(xs, ys)]
-
-    for lm in out["landmarks"]:
-        sm = lm["samples"]
-        sm["x"], sm["y"] = move(sm["x"], sm["y"])
-        sm["phi"] = (np.asarray(sm["phi"], float) + a).tolist()
-    for t in out["traces"]:
-        t["points"] = move_points(t["points"])
-    truth = out["truth"]
-    for lm in truth["landmarks"]:
-        (lm["x"],), (lm["y"],) = move([lm["x"]], [lm["y"]])
-        lm["phi"] = float(np.mod(lm["phi"] + a, np.pi))
-    for kind in ("hallways", "rooms"):
-        for item in truth[kind]:
-            item["polygon"] = move_points(item["polygon"])
-    return out
 
 
 def _registry() -> Registry:
@@ -73,7 +45,7 @@ def plans():
     raw = simulate(BUILDINGS["lab"](), seed=1, n_particles=100)
     here = parse_document(copy.deepcopy(raw))
     optimize(here, _registry())
-    there = parse_document(_turned(raw, TURN_DEG, SHIFT))
+    there = parse_document(turned(raw, TURN_DEG, SHIFT))
     optimize(there, _registry())
     transform_map(there.map, shift=(-SHIFT[0], -SHIFT[1]))
     transform_map(there.map, angle=-np.radians(TURN_DEG))
@@ -93,11 +65,31 @@ def test_a_turned_and_shifted_input_gives_the_same_plan_moved(plans):
     assert max(moved) < 0.15
     a, b = map_hallway_area(here), map_hallway_area(there)
     assert a.symmetric_difference(b).area < 0.01 * a.area
-    # Rooms: the same shapes, within 3% of their area (with OpenCV's float32 geometry
-    # in site coordinates, a circle came out a polygon and rooms moved by metres).
+    # Rooms: the same shapes, and in all within 1.5% of their area. Where two rooms'
+    # walks overlap, the room set's cut between them is a choice that a rounding error
+    # can flip (a shared wall a metre over, seen on one pair); with OpenCV's float32
+    # geometry in site coordinates, a circle came out a polygon and rooms moved by
+    # metres (the total difference was 16%).
+    shapes = {r.id: r.shape for r in here.rooms}
+    assert {r.id: r.shape for r in there.rooms} == shapes
     rooms = {r.id: room_polygon(r) for r in here.rooms}
-    for r in there.rooms:
-        p: Polygon = room_polygon(r)
-        q = rooms[r.id]
-        assert r.shape == {x.id: x for x in here.rooms}[r.id].shape, r.id
-        assert p.symmetric_difference(q).area < 0.03 * q.area, r.id
+    differ = sum(room_polygon(r).symmetric_difference(rooms[r.id]).area for r in there.rooms)
+    assert differ < 0.015 * sum(p.area for p in rooms.values())
+
+
+def test_walks_written_five_times_as_densely_give_the_same_hallways():
+    """A phone writing its walk at 7 Hz instead of at every step walks the same
+    hallways: the hand swing is smoothed over metres of walk, not over points. (A guard:
+    on this floor five points of smoothing gave the same hallways too.)"""
+    raw = simulate(BUILDINGS["office"](), seed=2, n_particles=30)
+    every_step = build_network(parse_document(copy.deepcopy(raw)), NetworkParams())
+    dense = build_network(parse_document(densified(raw, 5)), NetworkParams())
+    assert len(dense.segments) == len(every_step.segments) >= 4
+    for a, b in zip(
+        sorted(every_step.segments, key=lambda s: tuple(s.centre)),
+        sorted(dense.segments, key=lambda s: tuple(s.centre)),
+        strict=True,
+    ):
+        assert np.hypot(*(a.centre - b.centre)) < 0.5
+        assert abs(angle_diff_pi(a.phi, b.phi)) < np.radians(0.3)
+        assert abs(a.length - b.length) < 2.0
