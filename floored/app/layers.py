@@ -135,7 +135,13 @@ class MapScene(QGraphicsScene):
                 marker.setParentItem(self.roots["truth"])
                 marker.setToolTip(f"True position of {lm.id}")
             self.counts["truth"] = len(doc.truth.hallways) + len(doc.truth.rooms)
-        self._data_rect = self.itemsBoundingRect()
+        # The data's own items: the scene still holds the previous document's plan here,
+        # and a floor opened after one far away was framed together with it.
+        self._data_rect = (
+            self.roots["samples"]
+            .childrenBoundingRect()
+            .united(self.roots["truth"].childrenBoundingRect())
+        )
         self.cache_items()
 
     def set_traces(self, doc: Document, fmap: FloorMap | None) -> None:

@@ -31,6 +31,22 @@ def wheel(widget, pos: QPoint, delta: int) -> None:
     QApplication.sendEvent(widget, event)
 
 
+def test_a_floor_opened_after_one_far_away_is_framed_alone(window, raw_doc):
+    """A survey in site coordinates opened after the lab: Fit frames the new floor only,
+    not the old plan still in the scene while the new data is drawn."""
+    from floored.io.native import document_to_dict, parse_document
+    from floored.sim.rewrite import turned
+
+    far = parse_document(turned(document_to_dict(raw_doc), 17.0, (500_000.0, 5_400_000.0)))
+    window.open_document(far, None, "site.floored.json")
+    window.fit()
+    floor = window.scene.content_rect()
+    assert floor.left() > 499_000 and floor.top() > 5_399_000
+    assert floor.width() < 500 and floor.height() < 500
+    assert window.canvas.visible_rect().contains(floor)
+    assert window.canvas.pixels_per_metre > 2.0
+
+
 def test_fit_frames_the_floor(window):
     canvas = window.canvas
     floor = window.scene.content_rect()
