@@ -18,10 +18,14 @@ import sys
 import traceback
 from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from floored import __version__
 from floored.errors import InputError, OutputError
 from floored.formats import ALL_STYLES, EXPORT_FORMATS, GEOJSON, GEOREF_REQUIRED
+
+if TYPE_CHECKING:
+    from floored.model import Document
 
 EXIT_OK, EXIT_INTERNAL, EXIT_INPUT = 0, 1, 2
 EXIT_DONE_WITH_ERRORS = 3
@@ -169,28 +173,40 @@ def cmd_export(args: argparse.Namespace) -> int:
     if georef is not None:
         doc.georef = georef  # overrides the document's own, for this export only
     _refuse_overwrite(args)
+    try:
+        written = _export(args, doc)
+    except InputError as exc:
+        if exc.where == "georef":  # say whose georef: the option's or the file's
+            if args.georef is not None:
+                exc.where = f"--georef {args.georef}"
+            else:
+                exc.in_file(args.doc)
+        raise
+    _progress_done()
+    print("wrote " + ", ".join(str(p) for p in written))
+    return EXIT_OK
+
+
+def _export(args: argparse.Namespace, doc: Document) -> list[Path]:
+    """Write the export that ``args`` asks for; the files written."""
     if args.to == GEOJSON:
         from floored.io.geojson import export_geojson
 
         export_geojson(doc, args.output)
-        written = [Path(args.output)]
-    else:
-        from floored.export import export_document
+        return [Path(args.output)]
+    from floored.export import export_document
 
-        written = export_document(
-            doc,
-            args.to,
-            args.output,
-            style=args.style,
-            resolution=args.resolution,
-            margin=args.margin,
-            robot_radius=args.robot_radius,
-            wall_thickness=args.wall_thickness,
-            scale=args.scale,
-        )
-    _progress_done()
-    print("wrote " + ", ".join(str(p) for p in written))
-    return EXIT_OK
+    return export_document(
+        doc,
+        args.to,
+        args.output,
+        style=args.style,
+        resolution=args.resolution,
+        margin=args.margin,
+        robot_radius=args.robot_radius,
+        wall_thickness=args.wall_thickness,
+        scale=args.scale,
+    )
 
 
 def _refuse_overwrite(args: argparse.Namespace) -> None:

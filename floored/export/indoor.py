@@ -35,7 +35,7 @@ from floored.checks import DOOR_REACH
 from floored.errors import InputError
 from floored.export.occupancy import room_doors
 from floored.geometry import circle_ring, polygon_parts, ring_polygon, union
-from floored.io.geojson import CIRCLE_VERTICES
+from floored.io.geojson import CIRCLE_VERTICES, check_georef_reach
 from floored.mapping import current_map
 from floored.model import Document
 from floored.model.attributes import door_type, door_width, room_attributes
@@ -96,6 +96,7 @@ def require_georef(doc: Document, fmt: str) -> dict[str, float]:
     """The document's georef, or InputError (exit 2) saying how to give one."""
     if doc.georef is None:
         raise InputError(f"the {fmt} export {GEOREF_HELP}")
+    check_georef_reach(doc)
     return doc.georef
 
 

@@ -71,6 +71,35 @@ def parse_georef(text: str) -> dict[str, float]:
     return {"origin_lon": lon, "origin_lat": lat, "rotation_deg": bearing}
 
 
+GEOREF_REACH_M = 20_000.0
+"""How far from its georef origin (local 0, 0) a plan may reach: the local tangent plane
+that places it on Earth is good to centimetres over a campus, not over a country. A
+plan beyond it is in some other grid's coordinates (a UTM northing puts it 5,000 km
+away, beyond the pole), and its export would be nowhere near the building."""
+
+
+def check_georef_reach(doc: Document) -> None:
+    """InputError (at ``georef``) when the document's plan lies farther than
+    ``GEOREF_REACH_M`` from its georef origin; nothing without a georef."""
+    if doc.georef is None:
+        return
+    m = current_map(doc)
+    rings = [h.polygon for h in m.hallways] + [r.polygon for r in m.rooms]
+    rings.append(np.array([[e.x, e.y] for e in m.landmarks]).reshape(-1, 2))
+    xy = np.vstack([np.asarray(r, dtype=np.float64).reshape(-1, 2) for r in rings])
+    if len(xy) == 0:
+        return
+    reach = float(np.hypot(xy[:, 0], xy[:, 1]).max())
+    if reach > GEOREF_REACH_M:
+        raise InputError(
+            f"the plan reaches {reach / 1000:,.0f} km from local (0, 0), which the georef "
+            f"places on Earth; a georef's origin must be on the floor (within "
+            f"{GEOREF_REACH_M / 1000:.0f} km of all of it), and these look like projected "
+            "coordinates (UTM or a national grid), which a georef cannot place",
+            where="georef",
+        )
+
+
 class GeoFrame:
     """Local metres to output coordinates: WGS 84 longitude and latitude with a georef
     (the local tangent plane at its origin, turned by its bearing), else the metres
@@ -184,6 +213,7 @@ def _feature(geometry: dict[str, Any] | None, layer: str, fid: str, **props: Any
 
 def map_feature_collection(doc: Document) -> dict[str, Any]:
     """The FeatureCollection of the document's current map."""
+    check_georef_reach(doc)
     m = current_map(doc)
     frame = GeoFrame(doc.georef)
     kinds = {lm.id: lm.kind for lm in doc.landmarks}

@@ -19,7 +19,10 @@ import numpy as np
 def turned(raw: dict[str, Any], degrees: float, shift: tuple[float, float]) -> dict[str, Any]:
     """The document turned by ``degrees`` counter-clockwise about the origin, then
     moved by ``shift`` metres: samples (their wall orientations with them), walks and
-    the truth."""
+    the truth. A raw input: ValueError for a document with a plan, which it would leave
+    behind."""
+    if raw.get("map") is not None:
+        raise ValueError("turned() rewrites a raw input, and this document has a map")
     out = copy.deepcopy(raw)
     a = np.radians(degrees)
     c, s = np.cos(a), np.sin(a)

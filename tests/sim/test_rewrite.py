@@ -47,3 +47,8 @@ def test_walks_densified_thinned_and_repeated_keep_their_path(raw):
     twice = _points(repeated(raw, 2))[0]
     assert len(twice) == 2 * len(p) and np.allclose(twice[::2], p)
     assert _points(densified(raw, 1))[0].tolist() == p.tolist()
+
+
+def test_a_document_with_a_plan_is_not_turned_without_it(raw):
+    with pytest.raises(ValueError, match="has a map"):
+        turned({**raw, "map": {"hallways": []}}, 10.0, (0.0, 0.0))
