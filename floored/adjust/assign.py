@@ -72,9 +72,13 @@ before a dead end's wall; a door may sit in the corner)."""
 MIN_WIDTH_M = 1.2
 """The narrowest plausible hallway: a voted width below it is taken for a bad vote, and
 the hallway gets the floor's typical width instead (so does one of traces alone)."""
-MAX_WIDTH_M = 5.0
-"""The widest plausible hallway (the 5 m that ``ASSIGN_OFFSET_M`` allows for): a voted
-width above it is taken for a bad vote too."""
+MAX_WIDTH_M = 2 * ASSIGN_OFFSET_M
+"""The widest plausible hallway, 8 m: the widest whose two walls can be assigned to it
+at all (each within ``ASSIGN_OFFSET_M`` of the walks). A voted width above it is taken
+for a bad vote too. It was 5 m, tuned to the simulated buildings' 2-3.5 m hallways: a
+5 m corridor voted 5.2 m wide was drawn at the floor's typical 3 m (two of five seeds;
+hallway F 84 -> 71%), a 6 m one at 4.7 m; the 30 accuracy floors are the same with
+either."""
 LANDMARK_ACROSS_SD_M = 0.7
 """How far one landmark's best estimate lies across its wall (standard deviation; the
 rough inputs' across error p90 is about 1.2 m). With ``WALL_BIAS_SD_M`` it says how sure
@@ -86,6 +90,11 @@ FLOOR_WIDTH_SD_M = 0.4
 """How much the hallways of one floor differ in width from their median (standard
 deviation): a hallway's own vote is weighed against the floor's typical width with this
 (:func:`shrunk_width`)."""
+WIDTH_OUTLIER_Z = (2.0, 4.0)
+"""The typical width's pull on a vote, by how many standard deviations (the vote's and
+the floor's together) it lies away: in full up to the first, fading smoothly (a
+biweight) to none at the second. A Gaussian prior alone drew a 5.4 m main corridor
+among 2.5 m hallways to 4.6 m."""
 WIDTH_SD_WALL_M = 0.4
 """... from one wall and the walked centreline (people walk off the middle)."""
 WIDTH_SD_TYPICAL_M = 0.5
@@ -387,8 +396,15 @@ def shrunk_width(width: float, sd: float, typical: float) -> tuple[float, float]
     """A hallway's voted width weighed against the floor's typical one (precision
     weighted, a hierarchical prior), and how sure the result is: a width voted from one
     landmark a side moves most of the way to the typical width, one voted from many
-    stays near its vote."""
+    stays near its vote.
+
+    The prior is robust (:data:`WIDTH_OUTLIER_Z`): a vote further from the typical
+    width than the two uncertainties together explain is a hallway of another kind (a
+    main corridor among side ones), not a bad vote, and keeps its width."""
     a, b = 1.0 / sd**2, 1.0 / FLOOR_WIDTH_SD_M**2
+    z = abs(width - typical) / float(np.sqrt(sd**2 + FLOOR_WIDTH_SD_M**2))
+    lo, hi = WIDTH_OUTLIER_Z
+    b *= 1.0 if z <= lo else 0.0 if z >= hi else (1.0 - ((z - lo) / (hi - lo)) ** 2) ** 2
     return width + b / (a + b) * (typical - width), float(np.sqrt(1.0 / (a + b)))
 
 

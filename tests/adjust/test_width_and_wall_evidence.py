@@ -69,3 +69,37 @@ def test_a_hallway_voted_from_one_landmark_a_side_is_not_drawn_at_that_width():
     )
     assert len(widths) == 4
     assert bottom.width < 3.2, widths
+
+
+def test_a_wide_hallway_keeps_its_width_among_narrow_ones():
+    """A 5.4 m main corridor joined to 2.5 m ones: its walls' vote is a hallway's width,
+    not a bad vote to replace by the floor's typical 2.5 m."""
+    narrow = walked_floor([((0, 0), (60, 0)), ((0, 0), (0, 40))])
+    wide = walked_floor([((0, 40), (60, 40))], half=2.7, seed=1)
+    for t in wide["traces"]:
+        t["id"] = "W" + t["id"]
+    for lm in wide["landmarks"]:
+        lm["id"] = "W" + lm["id"]
+    data = {**narrow, "landmarks": narrow["landmarks"] + wide["landmarks"]}
+    data["traces"] = narrow["traces"] + wide["traces"]
+    data.pop("truth")
+    doc = parse_document(data)
+    reg = Registry()
+    for cue in (CollinearWalls, RightAngleCorners):
+        reg.add(cue, "test")
+    optimize(doc, reg)
+    widths = sorted(h.width for h in doc.map.hallways if h.straight)
+    assert len(widths) == 3
+    assert widths[0] == pytest.approx(2.5, abs=0.2) and widths[1] == pytest.approx(2.5, abs=0.2)
+    assert widths[2] == pytest.approx(5.4, abs=0.3)
+
+
+def test_a_six_metre_concourse_is_drawn_six_metres_wide():
+    data = walked_floor([((0, 0), (80, 0))], half=3.1)
+    data.pop("truth")
+    doc = parse_document(data)
+    reg = Registry()
+    reg.add(CollinearWalls, "test")
+    optimize(doc, reg)
+    (hallway,) = [h for h in doc.map.hallways if h.straight]
+    assert hallway.width == pytest.approx(6.2, abs=0.3)
