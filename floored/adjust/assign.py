@@ -60,6 +60,11 @@ angle gate and most of their rooms left out or unreachable."""
 ASSIGN_OFFSET_M = 4.0
 """A wall within this of a walked centreline (half the widest hallway, 5 m, plus the
 across error of a single landmark, p90 ~2 m in rough inputs) belongs to that hallway."""
+DOOR_REACH_M = 2 * ASSIGN_OFFSET_M
+"""A door with a room walk is its hallway's up to this far across (8 m), when the walk
+leads on away from the hallway on the door's side (:func:`_door_beyond`): with the
+sightings' errors three times the defaults, grids had a tenth of their rooms
+unreachable, their doors 4-10 m from their hallway inside their own rooms."""
 ROOM_SIDE_MIN_M = 1.0
 """A room walk whose middle lies at least this far across the hallway from its start (the
 door) says which side the door is on. Measured on the 30 simulated floors of the
@@ -206,9 +211,7 @@ def assign_landmarks(doc: Document, net: HallwayNetwork) -> dict[str, tuple[str,
     best = np.array([lm.samples.best()[:3] for lm in doc.landmarks])
     ways = room_ways(doc)
     reach = [
-        s.centreline(ALONG_SLACK_M).buffer(
-            ASSIGN_OFFSET_M + _band_reach(s) + 1e-6, cap_style="flat"
-        )
+        s.centreline(ALONG_SLACK_M).buffer(DOOR_REACH_M + _band_reach(s) + 1e-6, cap_style="flat")
         for s in net.segments
     ]
     li, si = shapely.STRtree(reach).query(shapely.points(best[:, :2]), predicate="intersects")
@@ -221,9 +224,9 @@ def assign_landmarks(doc: Document, net: HallwayNetwork) -> dict[str, tuple[str,
         p = best[i : i + 1, :2]
         off = float(band_offsets(seg, p)[0])
         st = float(seg.station(p)[0])
-        if abs(off) > ASSIGN_OFFSET_M or not (
-            seg.s0 - ALONG_SLACK_M <= st <= seg.s1 + ALONG_SLACK_M
-        ):
+        if not (seg.s0 - ALONG_SLACK_M <= st <= seg.s1 + ALONG_SLACK_M):
+            continue
+        if abs(off) > ASSIGN_OFFSET_M and not _door_beyond(seg, off, ways.get(doc.landmarks[i].id)):
             continue
         if i not in chosen or abs(off) < chosen[i][0]:
             side = 1 if off > 0 else -1
@@ -236,6 +239,18 @@ def assign_landmarks(doc: Document, net: HallwayNetwork) -> dict[str, tuple[str,
     for i, (_, j, side) in chosen.items():
         out[doc.landmarks[i].id] = (net.segments[j].id, side)
     return out
+
+
+def _door_beyond(seg: Segment, off: float, way: np.ndarray | None) -> bool:
+    """Whether a door ``off`` metres across ``seg``, beyond ``ASSIGN_OFFSET_M`` and
+    within ``DOOR_REACH_M``, is still the segment's: its room walk (``way``) leads on
+    away from the hallway on the door's side, so the door estimate was placed into its
+    own room, not at a room of another hallway (whose walk would lead back towards
+    this one)."""
+    if way is None or abs(off) > DOOR_REACH_M:
+        return False
+    across = float(way @ normal(seg.phi))
+    return abs(across) >= ROOM_SIDE_MIN_M and (across > 0) == (off > 0)
 
 
 def _faces(seg: Segment, phi: float, way: np.ndarray | None) -> bool:
@@ -268,13 +283,17 @@ def room_ways(doc: Document) -> dict[str, np.ndarray]:
 
 
 def on_its_side(doc: Document, seg: Segment, ids: list[str], side: int) -> list[str]:
-    """Those of ``ids`` whose best estimate lies on ``side`` of the walked centreline: a
-    door that its room put on the other side has no say in where its wall is."""
+    """Those of ``ids`` whose best estimate lies on ``side`` of the walked centreline,
+    within ``ASSIGN_OFFSET_M`` of it: a door that its room put on the other side, or a
+    door taken from deep inside its room (:func:`_door_beyond`), has no say in where
+    its wall is."""
     if not ids:
         return []
     best = np.array([doc.landmark(lid).samples.best()[:2] for lid in ids])
     offs = band_offsets(seg, best)
-    return [lid for lid, o in zip(ids, offs, strict=True) if o * side > 0]
+    return [
+        lid for lid, o in zip(ids, offs, strict=True) if o * side > 0 and abs(o) <= ASSIGN_OFFSET_M
+    ]
 
 
 def _samples(doc: Document, ids: list[str], seg: Segment | None = None) -> tuple[np.ndarray, ...]:

@@ -8,7 +8,12 @@ import shapely
 from adjust_floors import landmark, walked_floor
 from golden_floors import room_walk
 
-from floored.adjust.assign import ROOM_SIDE_MIN_M, assign_landmarks, hallway_evidence
+from floored.adjust.assign import (
+    ROOM_SIDE_MIN_M,
+    assign_landmarks,
+    hallway_evidence,
+    on_its_side,
+)
 from floored.adjust.network import build_network
 from floored.builtin_cues.rooms import RoomShapes
 from floored.builtin_cues.walls import CollinearWalls
@@ -148,5 +153,31 @@ def test_a_turned_door_whose_room_walk_runs_along_the_hallway_is_not_its():
     pts = np.asarray(walk["points"])
     start = pts[0]
     walk["points"] = (start + (pts - start)[:, ::-1] * np.array([1.0, 0.1])).tolist()
+    doc = parse_document(data)
+    assert "D1" not in assign_landmarks(doc, build_network(doc))
+
+
+def test_a_door_estimated_deep_inside_its_room_is_still_its_hallways():
+    # 5.5 m from the centreline, beyond the 4 m reach of a landmark, its room walk
+    # leading on away from the corridor: the door estimate was put into its own room.
+    doc = parse_document(_floor(5.5))
+    net = build_network(doc)
+    (seg,) = net.segments
+    room_side = 1 if seg.offset(np.array([[20.0, 8.0]]))[0] > 0 else -1
+    assert assign_landmarks(doc, net)["D1"] == (seg.id, room_side)
+    # It has no say in where its wall is.
+    assert on_its_side(doc, seg, ["D1"], room_side) == []
+    plan_doc = parse_document(_floor(5.5))
+    optimize(plan_doc, _registry(CollinearWalls, RoomShapes))
+    assert check_plan(plan_doc, plan_doc.map).unreachable_rooms == 0
+
+
+def test_a_far_door_whose_room_walk_leads_back_towards_the_hallway_is_not_its():
+    # The same door, its room walk leading south, towards this corridor: a room of
+    # some other hallway beyond it.
+    data = _floor(5.5)
+    walk = next(t for t in data["traces"] if t["id"] == "TR1")
+    pts = np.asarray(walk["points"])
+    walk["points"] = np.column_stack([pts[:, 0], 2 * 5.5 - pts[:, 1]]).tolist()
     doc = parse_document(data)
     assert "D1" not in assign_landmarks(doc, build_network(doc))
