@@ -62,9 +62,10 @@ ASSIGN_OFFSET_M = 4.0
 across error of a single landmark, p90 ~2 m in rough inputs) belongs to that hallway."""
 DOOR_REACH_M = 2 * ASSIGN_OFFSET_M
 """A door with a room walk is its hallway's up to this far across (8 m), when the walk
-leads on away from the hallway on the door's side (:func:`_door_beyond`): with the
-sightings' errors three times the defaults, grids had a tenth of their rooms
-unreachable, their doors 4-10 m from their hallway inside their own rooms."""
+leads on away from the hallway on the door's side (:func:`_door_beyond`). With the
+sightings' errors three times the defaults the grids had a tenth of their rooms
+unreachable, their doors 2-10 m from any hallway inside their own rooms; over 30
+such floors unreachable rooms fell 30 of 789 -> 18 of 797."""
 ROOM_SIDE_MIN_M = 1.0
 """A room walk whose middle lies at least this far across the hallway from its start (the
 door) says which side the door is on. Measured on the 30 simulated floors of the
