@@ -137,12 +137,17 @@ def _turned_door(phi_deg: float, room_dy: float = 4.0) -> dict:
     return data
 
 
+def _hallway_and_room_side(doc, room_y: float):  # noqa: ANN001, ANN202
+    """The floor's one segment, and the side of it that a point of the room at
+    (20, ``room_y``) is on."""
+    (seg,) = build_network(doc).segments
+    return seg, 1 if seg.offset(np.array([[20.0, room_y]]))[0] > 0 else -1
+
+
 def test_a_door_turned_past_the_angle_gate_belongs_to_the_hallway_its_room_is_across():
     doc = parse_document(_turned_door(60.0))
-    net = build_network(doc)
-    (seg,) = net.segments
-    room_side = 1 if seg.offset(np.array([[20.0, 3.0]]))[0] > 0 else -1
-    assert assign_landmarks(doc, net)["D1"] == (seg.id, room_side)
+    seg, room_side = _hallway_and_room_side(doc, 3.0)
+    assert assign_landmarks(doc, build_network(doc))["D1"] == (seg.id, room_side)
 
 
 def test_a_turned_door_whose_room_walk_runs_along_the_hallway_is_not_its():
@@ -161,10 +166,8 @@ def test_a_door_estimated_deep_inside_its_room_is_still_its_hallways():
     # 5.5 m from the centreline, beyond the 4 m reach of a landmark, its room walk
     # leading on away from the corridor: the door estimate was put into its own room.
     doc = parse_document(_floor(5.5))
-    net = build_network(doc)
-    (seg,) = net.segments
-    room_side = 1 if seg.offset(np.array([[20.0, 8.0]]))[0] > 0 else -1
-    assert assign_landmarks(doc, net)["D1"] == (seg.id, room_side)
+    seg, room_side = _hallway_and_room_side(doc, 8.0)
+    assert assign_landmarks(doc, build_network(doc))["D1"] == (seg.id, room_side)
     # It has no say in where its wall is.
     assert on_its_side(doc, seg, ["D1"], room_side) == []
     plan_doc = parse_document(_floor(5.5))
