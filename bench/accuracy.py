@@ -1,7 +1,8 @@
 """Accuracy on the simulated floors, beside the paper's Tables I and II.
 
 Run: ``python bench/accuracy.py [--seeds 5] [--particles 500] [--cues A,B]`` (``make
-bench``). For each building and seed it simulates a crowdsourced input, evaluates the
+bench``), and ``--turn DEG --shift X,Y --densify K --thin K --repeat K`` for the same
+floors written another way (``floored.sim.rewrite``). For each building and seed it simulates a crowdsourced input, evaluates the
 uncorrected map, runs the structure cues (``floored optimize``'s pipeline, every loaded
 cue at its defaults, or only those ``--cues`` names) and evaluates the result. It prints markdown tables: the mean over seeds with the paper's
 figures, then every seed, and the seeds where the optimised map is worse than its input.
@@ -13,9 +14,10 @@ import argparse
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
-from floor_set import add_floor_options, worse
+from floor_set import add_floor_options, add_writing_options, rewritten, worse, writing, written_as
 
 from floored.cli import _parse_sets
 from floored.evaluate import Evaluation, evaluate_map
@@ -66,8 +68,10 @@ def one_run(
     registry: Registry,
     params: dict[str, dict[str, str]],
     cue_ids: list[str] | None = None,
+    how: dict[str, Any] | None = None,
 ) -> Run:
-    doc = parse_document(simulate(BUILDINGS[building](), seed=seed, n_particles=particles))
+    data = simulate(BUILDINGS[building](), seed=seed, n_particles=particles)
+    doc = parse_document(rewritten(data, how) if how else data)
     before = evaluate_map(build_uncorrected_map(doc), doc.truth)
     after, seconds = None, 0.0
     if registry.loaded():
@@ -126,6 +130,7 @@ def _paper_row(paper: dict) -> str:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     add_floor_options(parser, workers=False)
+    add_writing_options(parser)
     parser.add_argument(
         "--set",
         action="append",
@@ -142,12 +147,15 @@ def main() -> None:
     ran = [r for r in registry.loaded() if cue_ids is None or r.id in cue_ids]
     cues = ", ".join(f"{r.id} {r.version}" for r in ran) or "none"
     params = _parse_sets(args.set)
+    how = writing(args)
     runs = [
-        one_run(b, s, args.particles, registry, params, cue_ids)
+        one_run(b, s, args.particles, registry, params, cue_ids, how)
         for b in args.buildings.split(",")
         for s in range(1, args.seeds + 1)
     ]
     settings = " ".join(args.set) or "defaults"
+    if written_as(how):
+        settings += f"; written {written_as(how)}"
     print(
         f"## Accuracy: mean over seeds 1-{args.seeds}, {args.particles} particles "
         f"(cues: {cues}; settings: {settings})\n"

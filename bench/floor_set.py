@@ -1,6 +1,7 @@
 """The simulated floors the accuracy studies run on: every building, seeds 1..N, at a
 particle count, spread over worker processes, the simulator's noise model as asked
-for, and what makes an optimised floor worse than its input. Shared by
+for, the floor written the way another generator might (``floored.sim.rewrite``), and
+what makes an optimised floor worse than its input. Shared by
 ``bench/accuracy.py``, ``bench/error_budget.py``, ``bench/frame_estimators.py``,
 ``bench/robustness.py`` and ``bench/trust.py``."""
 
@@ -8,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+from typing import Any
 
 from floored.evaluate import Evaluation
 from floored.sim.buildings import BUILDINGS
@@ -50,6 +52,45 @@ def floor_jobs(args: argparse.Namespace, *extra: object) -> list[tuple]:
         for b in args.buildings.split(",")
         for s in range(1, args.seeds + 1)
     ]
+
+
+def add_writing_options(parser: argparse.ArgumentParser) -> None:
+    """``--turn``, ``--shift``, ``--densify``, ``--thin``, ``--repeat``: the same floor
+    written another way (:func:`rewritten`)."""
+    parser.add_argument("--turn", type=float, default=0.0, help="degrees, about the origin")
+    parser.add_argument("--shift", default="0,0", help="metres, after the turn: X,Y")
+    parser.add_argument("--densify", type=int, default=1, help="walks written K times as often")
+    parser.add_argument("--thin", type=int, default=1, help="every K-th walk point only")
+    parser.add_argument("--repeat", type=int, default=1, help="each walk point K times")
+
+
+def writing(args: argparse.Namespace) -> dict[str, Any]:
+    """How to write each floor, from the options of :func:`add_writing_options`."""
+    sx, sy = (float(v) for v in args.shift.split(","))
+    return {
+        "turn": args.turn,
+        "shift": (sx, sy),
+        "densify": args.densify,
+        "thin": args.thin,
+        "repeat": args.repeat,
+    }
+
+
+def written_as(how: dict[str, Any]) -> str:
+    """The rewrites asked for, for a table's title ("" when none)."""
+    plain = {"turn": 0.0, "shift": (0.0, 0.0), "densify": 1, "thin": 1, "repeat": 1}
+    return ", ".join(f"{k} {v}" for k, v in how.items() if v != plain[k])
+
+
+def rewritten(data: dict[str, Any], how: dict[str, Any]) -> dict[str, Any]:
+    """The simulated document written as ``how`` says (``floored.sim.rewrite``)."""
+    from floored.sim import rewrite
+
+    if how["turn"] or how["shift"] != (0.0, 0.0):
+        data = rewrite.turned(data, how["turn"], how["shift"])
+    data = rewrite.densified(data, how["densify"])
+    data = rewrite.thinned(data, how["thin"])
+    return rewrite.repeated(data, how["repeat"])
 
 
 def parse_noise(text: str) -> dict[str, float]:

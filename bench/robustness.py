@@ -32,7 +32,15 @@ from collections import defaultdict
 from multiprocessing import Pool
 from typing import Any
 
-from floor_set import noise_fields, noise_model, worse
+from floor_set import (
+    add_writing_options,
+    noise_fields,
+    noise_model,
+    rewritten,
+    worse,
+    writing,
+    written_as,
+)
 
 
 def one(job: tuple[str, int, int, dict[str, float], dict[str, Any]]) -> dict:
@@ -71,17 +79,6 @@ def one(job: tuple[str, int, int, dict[str, float], dict[str, Any]]) -> dict:
     }
 
 
-def rewritten(data: dict[str, Any], how: dict[str, Any]) -> dict[str, Any]:
-    """The simulated document written as ``how`` says (``floored.sim.rewrite``)."""
-    from floored.sim import rewrite
-
-    if how["turn"] or how["shift"] != (0.0, 0.0):
-        data = rewrite.turned(data, how["turn"], how["shift"])
-    data = rewrite.densified(data, how["densify"])
-    data = rewrite.thinned(data, how["thin"])
-    return rewrite.repeated(data, how["repeat"])
-
-
 def main() -> None:
     from floored.sim.buildings import BUILDINGS
 
@@ -91,17 +88,11 @@ def main() -> None:
     parser.add_argument("--particles", type=int, default=100)
     parser.add_argument("--rough", type=float, default=1.0, help="phone and sighting errors x K")
     parser.add_argument("--noise", default="", help="simulator noise fields, e.g. pdr_scale_sd=0")
-    parser.add_argument("--turn", type=float, default=0.0, help="degrees, about the origin")
-    parser.add_argument("--shift", default="0,0", help="metres, after the turn: X,Y")
-    parser.add_argument("--densify", type=int, default=1, help="walks written K times as often")
-    parser.add_argument("--thin", type=int, default=1, help="every K-th walk point only")
-    parser.add_argument("--repeat", type=int, default=1, help="each walk point K times")
+    add_writing_options(parser)
     parser.add_argument("--workers", type=int, default=2)
     args = parser.parse_args()
     noise = noise_fields(args.noise, args.rough)
-    sx, sy = (float(v) for v in args.shift.split(","))
-    how = {"turn": args.turn, "shift": (sx, sy), "densify": args.densify, "thin": args.thin}
-    how["repeat"] = args.repeat
+    how = writing(args)
     jobs = [
         (b, s, args.particles, noise, how)
         for s in range(args.first, args.first + args.seeds)
@@ -149,8 +140,7 @@ def main() -> None:
         f"{total['seconds'] / max(total['floors'], 1):.2f} |"
     )
     setting = ", ".join(f"{k}={v:g}" for k, v in noise.items()) or "default noise"
-    written = [f"{k} {v}" for k, v in how.items() if v not in (0.0, 1, (0.0, 0.0))]
-    setting += "; written " + ", ".join(written) if written else ""
+    setting += f"; written {written_as(how)}" if written_as(how) else ""
     print(
         f"\n{args.particles} particles, seeds {args.first}-{args.first + args.seeds - 1}, {setting}"
     )

@@ -64,14 +64,16 @@ def test_rough_noise_multiplies_the_phones_errors_only(bench):
         floor_set.noise_fields("nope=1")
 
 
-def test_the_sweep_writes_each_floor_as_asked(bench):
-    robustness, _ = bench
+def test_the_benches_write_each_floor_as_asked(bench):
+    _, floor_set = bench
     data = {
         "landmarks": [],
         "traces": [{"id": "T1", "kind": "hallway", "points": [[0.0, 0.0], [1.0, 0.0]]}],
     }
     plain = {"turn": 0.0, "shift": (0.0, 0.0), "densify": 1, "thin": 1, "repeat": 1}
-    assert robustness.rewritten(data, plain) == data
+    assert floor_set.rewritten(data, plain) == data
     how = {**plain, "turn": 90.0, "shift": (10.0, 0.0), "densify": 2}
-    points = robustness.rewritten(data, how)["traces"][0]["points"]
+    points = floor_set.rewritten(data, how)["traces"][0]["points"]
     assert np.allclose(points, [[10.0, 0.0], [10.0, 0.5], [10.0, 1.0]])
+    assert floor_set.written_as(how) == "turn 90.0, shift (10.0, 0.0), densify 2"
+    assert floor_set.written_as(plain) == ""
