@@ -83,9 +83,12 @@ def written_as(how: dict[str, Any]) -> str:
 
 
 def rewritten(data: dict[str, Any], how: dict[str, Any]) -> dict[str, Any]:
-    """The simulated document written as ``how`` says (``floored.sim.rewrite``)."""
+    """The simulated document written as ``how`` says (``floored.sim.rewrite``); the
+    document itself when nothing is asked (each rewrite copies it whole)."""
     from floored.sim import rewrite
 
+    if not written_as(how):
+        return data
     if how["turn"] or how["shift"] != (0.0, 0.0):
         data = rewrite.turned(data, how["turn"], how["shift"])
     data = rewrite.densified(data, how["densify"])

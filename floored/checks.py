@@ -20,7 +20,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import shapely
-import shapely.errors
 from shapely.geometry import LineString, Point
 from shapely.geometry.base import BaseGeometry
 
@@ -289,12 +288,6 @@ def _landmark_moves(doc: Document, plan: FloorMap, problems: list[Problem]) -> t
     return float(np.percentile(moves, 90)), float(moves.max())
 
 
-def _intersections(a: np.ndarray, b: np.ndarray | BaseGeometry) -> np.ndarray:
-    """Element-wise a & b, robust to GEOS topology errors on near-degenerate rings
-    (:func:`floored.geometry.overlay_intersection`)."""
-    return overlay_intersection(a, b)
-
-
 def _room_overlaps(rooms: np.ndarray, ids: list[str], problems: list[Problem]) -> int:
     """Pairs of rooms sharing more than OVERLAP_AREA: a wall drawn twice or a room
     placed on top of another. Candidate pairs come from an STRtree, not all pairs."""
@@ -307,7 +300,7 @@ def _room_overlaps(rooms: np.ndarray, ids: list[str], problems: list[Problem]) -
     i, j = i[keep][order], j[keep][order]
     if len(i) == 0:
         return 0
-    overlap = _intersections(rooms[i], rooms[j])
+    overlap = overlay_intersection(rooms[i], rooms[j])
     area = shapely.area(overlap)
     count = 0
     for k in np.flatnonzero(area > OVERLAP_AREA):
@@ -335,7 +328,7 @@ def _rooms_into_hallways(
     hit = np.flatnonzero(shapely.intersects(hall_area, rooms))
     if len(hit) == 0:
         return 0
-    inside = _intersections(rooms[hit], hall_area)
+    inside = overlay_intersection(rooms[hit], hall_area)
     area = shapely.area(inside)
     count = 0
     for k in np.flatnonzero(area > ROOM_IN_HALLWAY_AREA):

@@ -151,12 +151,6 @@ def overlay_difference(a: Geometries, b: Geometries) -> Geometries:
     return _overlay(shapely.difference, a, b)
 
 
-def intersection(a: BaseGeometry, b: BaseGeometry) -> BaseGeometry:
-    """a & b, robust to the near-degenerate rings that rotated and buffered outlines
-    produce (:func:`overlay_intersection`)."""
-    return overlay_intersection(a, b)
-
-
 def intersection_area(a: BaseGeometry, b: BaseGeometry) -> float:
-    """Area of a & b (see :func:`intersection`)."""
-    return float(intersection(a, b).area)
+    """Area of a & b (see :func:`overlay_intersection`)."""
+    return float(overlay_intersection(a, b).area)

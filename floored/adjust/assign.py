@@ -58,8 +58,9 @@ it). With the sightings' errors three times the simulator's defaults
 (``sight_pos_sd=0.6,sight_phi_sd=8``), 56 of a grid's 87 doors were turned past the
 angle gate and most of their rooms left out or unreachable."""
 ASSIGN_OFFSET_M = 4.0
-"""A wall within this of a walked centreline (half the widest hallway, 5 m, plus the
-across error of a single landmark, p90 ~2 m in rough inputs) belongs to that hallway."""
+"""A wall within this of a walked centreline (half a wide 5 m hallway plus the across
+error of a single landmark, p90 ~2 m in rough inputs) belongs to that hallway; a door
+with a room walk reaches further (``DOOR_REACH_M``)."""
 DOOR_REACH_M = 2 * ASSIGN_OFFSET_M
 """A door with a room walk is its hallway's up to this far across (8 m), when the walk
 leads on away from the hallway on the door's side (:func:`_door_beyond`). With the
@@ -220,18 +221,18 @@ def assign_landmarks(doc: Document, net: HallwayNetwork) -> dict[str, tuple[str,
     for k in np.lexsort((si, li)):  # by landmark, then in the network's segment order
         i, j = int(li[k]), int(si[k])
         seg = net.segments[j]
-        if not _faces(seg, best[i, 2], ways.get(doc.landmarks[i].id)):
+        way = ways.get(doc.landmarks[i].id)
+        if not _faces(seg, best[i, 2], way):
             continue
         p = best[i : i + 1, :2]
         off = float(band_offsets(seg, p)[0])
         st = float(seg.station(p)[0])
         if not (seg.s0 - ALONG_SLACK_M <= st <= seg.s1 + ALONG_SLACK_M):
             continue
-        if abs(off) > ASSIGN_OFFSET_M and not _door_beyond(seg, off, ways.get(doc.landmarks[i].id)):
+        if abs(off) > ASSIGN_OFFSET_M and not _door_beyond(seg, off, way):
             continue
         if i not in chosen or abs(off) < chosen[i][0]:
             side = 1 if off > 0 else -1
-            way = ways.get(doc.landmarks[i].id)
             if way is not None:
                 across = float(way @ normal(seg.phi))
                 if abs(across) >= ROOM_SIDE_MIN_M:
