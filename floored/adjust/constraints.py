@@ -61,6 +61,18 @@ class Angle:
 
 
 @dataclass(frozen=True)
+class Through:
+    """Two straight hallway segments are one corridor through ``point``, where they meet:
+    parallel, on one centreline (:mod:`floored.adjust.through`)."""
+
+    key: str
+    a: str
+    b: str
+    point: tuple[float, float] = (0.0, 0.0)
+    kind: str = field(default="through", init=False)
+
+
+@dataclass(frozen=True)
 class RoomShape:
     """A room takes a fitted shape at its door: ``ring`` is the fitted outline of its walk
     in the input frame (grown by ``inset`` when placed: people walk inside the walls),
@@ -98,7 +110,7 @@ class RoomRow:
     kind: str = field(default="room_row", init=False)
 
 
-Constraint = HallwayStraight | WallLine | Angle | RoomShape | RoomRow
+Constraint = HallwayStraight | WallLine | Angle | Through | RoomShape | RoomRow
 
 PLACED_ON_PLAN = (RoomShape, RoomRow)
 """The constraints placed on the solved plan, which do not enter the solve."""
@@ -107,6 +119,7 @@ _KINDS: dict[str, type] = {
     "hallway": HallwayStraight,
     "wall": WallLine,
     "angle": Angle,
+    "through": Through,
     "room": RoomShape,
     "room_row": RoomRow,
 }
@@ -142,7 +155,7 @@ def from_json(data: dict[str, Any]) -> Constraint:
             fields["center"] = tuple(fields["center"])
     if cls is RoomRow:
         fields["rooms"] = tuple(fields.get("rooms", ()))
-    if cls is Angle and "point" in fields:
+    if cls in (Angle, Through) and "point" in fields:
         fields["point"] = tuple(fields["point"])
     try:
         return cls(**fields)

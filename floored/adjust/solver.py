@@ -15,7 +15,9 @@ divided by its standard deviation (the ``SIGMA`` table) so they are comparable:
   voted one;
 - a wall's landmarks (their voted positions, warped) on its line, at its orientation;
   a hallway's wall is its side line, at half its width from the centreline;
-- two hallways at their accepted angle.
+- two hallways at their accepted angle;
+- two hallways of one corridor (:class:`Through`) parallel, their centrelines' offset
+  where they meet near zero.
 
 ``scipy.optimize.least_squares`` (trust region reflective) with an analytic sparse
 Jacobian (a test checks it against central differences; finite differences grouped by
@@ -33,7 +35,7 @@ import numpy as np
 from scipy import sparse
 from scipy.optimize import OptimizeResult, least_squares
 
-from floored.adjust.constraints import Angle, Constraint, HallwayStraight, WallLine
+from floored.adjust.constraints import Angle, Constraint, HallwayStraight, Through, WallLine
 from floored.adjust.deformation import Binding, bind_along, bind_nearest, stack, warp_points
 from floored.adjust.network import HallwayNetwork
 from floored.adjust.uncertainty import covariance_blocks
@@ -51,6 +53,7 @@ SIGMA = {
     "wall_bias_m": 0.2,  # shared by the landmarks of one wall (see the note below)
     "wall_rad": np.radians(1.0),
     "angle_rad": np.radians(0.001),
+    "through_m": 0.2,  # two hallways of one corridor: their centrelines' offset
 }
 """Standard deviations of the residuals. The ARAP term allows a bend of about 0.6
 degrees per edge. Where a hallway lies comes mostly from the walks: people walk near
@@ -195,6 +198,76 @@ def _tie_orientations(
     return root, tie, loose
 
 
+JOIN_REACH_M = 10.0
+"""A corridor's two hallways (:class:`Through`) that each meet one third hallway within
+this of where they meet (a wide junction and the skewed arm's few metres) meet it at
+one junction."""
+
+
+def joined_junctions(
+    net: HallwayNetwork, throughs: list[Through]
+) -> tuple[set[tuple[int, int]], list[tuple[int, int]]]:
+    """The deformation graph's edges that a corridor (:class:`Through`) takes away, and
+    the edges that bridge them.
+
+    Where the corridor's two hallways ``a`` and ``b`` each meet the same third hallway
+    ``c`` near where they meet each other, the input put one junction in two places
+    along ``c``: a wing's T split into an L at the wing's end and a T metres up the
+    wing, where the skewed arm's line crosses it (a simulated wing at 45 degrees, seed
+    5: 6.2 m apart). The junction nearer ``c``'s end is the real one (``c``'s walks
+    reach it). The other is where the skewed arm happened to cross ``c``: held there,
+    it pins that arm to the wrong place on ``c`` and its stations along both (held, the
+    arm came back to the west arm's line by sliding 4.4 m along itself). So it is taken
+    off both chains, its neighbours on each joined by an edge instead; the corridor's
+    own residual then puts the arm on the other's line.
+    """
+    by_seg: dict[str, list] = {}
+    for j in net.junctions:
+        for sid in j.segments:
+            by_seg.setdefault(sid, []).append(j)
+    dropped: set[tuple[int, int]] = set()
+    bridges: list[tuple[int, int]] = []
+    for c in throughs:
+        point = np.asarray(c.point, dtype=float)
+        near = {
+            sid: [j for j in by_seg.get(sid, []) if np.hypot(*(j.point - point)) <= JOIN_REACH_M]
+            for sid in (c.a, c.b)
+        }
+        for ja in near[c.a]:
+            third = next(s for s in ja.segments if s != c.a)
+            for jb in near[c.b]:
+                if third not in jb.segments or third in (c.a, c.b) or ja.node == jb.node:
+                    continue
+                seg = net.segment(third)
+                order = {n: k for k, n in enumerate(seg.nodes)}
+                if ja.node not in order or jb.node not in order:
+                    continue
+                ends = (0, len(seg.nodes) - 1)
+                to_end = {n: min(abs(order[n] - e) for e in ends) for n in (ja.node, jb.node)}
+                _, off = sorted((ja.node, jb.node), key=lambda n: (to_end[n], n))
+                own = c.a if off == ja.node else c.b
+                for chain_of in (seg, net.segment(own)):
+                    nodes = chain_of.nodes
+                    if off not in nodes:
+                        continue
+                    k = nodes.index(off)
+                    around = [nodes[i] for i in (k - 1, k + 1) if 0 <= i < len(nodes)]
+                    for n in around:
+                        dropped.add((min(n, off), max(n, off)))
+                    if len(around) == 2:
+                        bridges.append((around[0], around[1]))
+    return dropped, bridges
+
+
+def _line_distance(
+    p: np.ndarray, theta: np.ndarray, centre: np.ndarray, rho: np.ndarray
+) -> np.ndarray:
+    """Signed distances of points ``p`` from the lines at ``theta`` through ``centre``
+    + ``rho`` times their normal (positive to the left)."""
+    rel = p - centre
+    return -np.sin(theta) * rel[:, 0] + np.cos(theta) * rel[:, 1] - rho
+
+
 def wall_landmark_sd(count: np.ndarray) -> np.ndarray:
     """The standard deviation each landmark of a wall of ``count`` landmarks pulls it
     with. The landmarks of one wall share part of their error (``wall_bias_m``: the
@@ -251,8 +324,9 @@ def solve(
             else:
                 walls.append(c)
     angles = [c for c in constraints if isinstance(c, Angle) and c.a in held and c.b in held]
-    kept = {c.key for c in angles}  # a set: 40,000 corners searched a list 40,000 times
-    ignored += [c.key for c in constraints if isinstance(c, Angle) and c.key not in kept]
+    throughs = [c for c in constraints if isinstance(c, Through) and c.a in held and c.b in held]
+    kept = {c.key for c in angles + throughs}  # a set: 40,000 corners searched a list
+    ignored += [c.key for c in constraints if isinstance(c, Angle | Through) and c.key not in kept]
 
     evidence = dict(landmarks)
     for w in walls:  # the vote moves each landmark across onto its wall's line
@@ -280,8 +354,13 @@ def solve(
     def tx_col(i: np.ndarray) -> np.ndarray:
         return T0 + 2 * np.asarray(i)
 
-    # ARAP edges.
-    ei, ej = net.edges[:, 0], net.edges[:, 1]
+    # ARAP edges, but for those a corridor's joined junctions close up.
+    dropped, bridges = joined_junctions(net, throughs)
+    edges = net.edges
+    if dropped:
+        edges = edges[[(int(u), int(v)) not in dropped for u, v in edges]]
+        edges = np.vstack([edges, np.array(bridges, dtype=int).reshape(-1, 2)])
+    ei, ej = edges[:, 0], edges[:, 1]
     e_len = np.hypot(*(g[ej] - g[ei]).T)
     e_sd = SIGMA["arap_m"] + ARAP_PER_M * e_len
     # Gauge.
@@ -339,7 +418,14 @@ def solve(
     # Angles: hallways joined by accepted angles turn together, exactly (their
     # orientations are one unknown plus fixed turns); an angle that closes a loop
     # inconsistently with the others stays a residual.
-    root, tie, loose = _tie_orientations(angles, h_index, theta0)
+    # A corridor's two hallways are parallel: an angle of 0 (modulo 180) between them.
+    parallel = [Angle(c.key, c.a, c.b, 180.0, 0.0, c.point) for c in throughs]
+    root, tie, loose = _tie_orientations(angles + parallel, h_index, theta0)
+    thr_a = np.array([h_index[c.a] for c in throughs], dtype=int)
+    thr_b = np.array([h_index[c.b] for c in throughs], dtype=int)
+    thr_p = np.array([c.point for c in throughs], dtype=float).reshape(-1, 2)
+    # +1 when the two run the same way, -1 when opposite (their normals then flip).
+    thr_sgn = np.sign(np.cos((theta0[thr_b] + tie[thr_b]) - (theta0[thr_a] + tie[thr_a])))
     ang_a = np.array([h_index[c.a] for c in loose], dtype=int)
     ang_b = np.array([h_index[c.b] for c in loose], dtype=int)
     ang_turn = np.radians([c.turn_deg for c in loose])
@@ -397,11 +483,21 @@ def solve(
             out += [np.zeros(0), np.zeros(0)]
         dth = (
             (theta0[ang_b] + hv[ang_b, 0]) - (theta0[ang_a] + hv[ang_a, 0])
-            if len(angles)
+            if len(ang_a)
             else np.zeros(0)
         )
         out.append(_wrap(dth - ang_turn) / SIGMA["angle_rad"])
+        out.append(through_offsets(hv) / SIGMA["through_m"])
         return np.concatenate(out)
+
+    def through_offsets(hv: np.ndarray) -> np.ndarray:
+        """Each corridor's offset between its two centrelines at its meeting point:
+        the point's signed distance from b's line (as seen from a) minus from a's."""
+        if not len(thr_a):
+            return np.zeros(0)
+        da = _line_distance(thr_p, theta0[thr_a] + hv[thr_a, 0], centre[thr_a], hv[thr_a, 1])
+        db = _line_distance(thr_p, theta0[thr_b] + hv[thr_b, 0], centre[thr_b], hv[thr_b, 1])
+        return thr_sgn * db - da
 
     th_col = H0 + 4 * root  # the column each hallway's (tied) orientation lives in
 
@@ -501,6 +597,18 @@ def solve(
             put(r, th_col[ang_b], np.full(n_a, 1.0 / SIGMA["angle_rad"]))
             put(r, th_col[ang_a], np.full(n_a, -1.0 / SIGMA["angle_rad"]))
             row += n_a
+        n_t = len(thr_a)
+        if n_t:
+            r = row + np.arange(n_t)
+            st = SIGMA["through_m"]
+            for k, sign in ((thr_a, -1.0), (thr_b, thr_sgn)):
+                th = theta0[k] + hv[k, 0]
+                rel = thr_p - centre[k]
+                # d(distance)/d(theta) = -u . (p - centre); d(distance)/d(rho) = -1
+                along = np.cos(th) * rel[:, 0] + np.sin(th) * rel[:, 1]
+                put(r, th_col[k], -sign * along / st)
+                put(r, H0 + 4 * k + 1, -sign * np.ones(n_t) / st)
+            row += n_t
         m = sparse.coo_matrix(
             (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
             shape=(row, n_vars),

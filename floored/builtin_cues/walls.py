@@ -21,12 +21,15 @@ from floored.cues.toolkit import (
     HallwayStraight,
     SideWall,
     Strip,
+    Through,
+    ThroughPair,
     WallLine,
     assign_landmarks,
     best_position,
     free_walls,
     hallway_evidence,
     network_of,
+    through_pairs,
 )
 from floored.model import Document
 
@@ -37,6 +40,12 @@ SHORT_HALLWAY_M = 10.0
 """A segment shorter than this is less sure to be a hallway (a wide turn, a lobby)."""
 SHORT_HALLWAY_FACTOR = 0.6
 """... and its confidence is scaled by this."""
+THROUGH_CONFIDENCE = 0.6
+"""How sure two hallways that continue one another are one corridor, at best (as sure
+as a hallway seen in traces alone); less the more of a jog squaring would leave
+between them, by :data:`THROUGH_JOG_WIDTHS`."""
+THROUGH_JOG_WIDTHS = 4.0
+"""... the confidence falls linearly to zero at a jog of this many hallway widths."""
 WALL_BEYOND_M = 1.0
 """A proposed wall is drawn this far past its outermost landmarks (a landmark is rarely
 at the very end of its wall)."""
@@ -104,6 +113,10 @@ class CollinearWalls(Cue):
         proposals = [self._hallway(e) for e in evidence]
         for e in evidence:
             proposals += [self._wall(doc, w, e) for w in e.walls]
+        by_id = {e.segment.id: e for e in evidence}
+        for pair in through_pairs(net):
+            if pair.a in by_id and pair.b in by_id:
+                proposals.append(self._through(pair, by_id[pair.a], by_id[pair.b]))
         eps = (options.orientation_eps_deg, options.offset_eps_m)
         for w in free_walls(doc, assigned, *eps):
             proposals.append(self._wall(doc, w, None))
@@ -131,6 +144,30 @@ class CollinearWalls(Cue):
                 "source": e.source,
                 "landmarks": landmarks,
                 "trace_points": len(s.points),
+            },
+        )
+
+    def _through(self, p: ThroughPair, a: HallwayEvidence, b: HallwayEvidence) -> Proposal:
+        width = 0.5 * (a.width + b.width)
+        jog = p.offset_m / max(width, 0.1)
+        confidence = THROUGH_CONFIDENCE * max(0.0, 1.0 - jog / THROUGH_JOG_WIDTHS)
+        return self.propose(
+            "through",
+            (p.a, p.b),
+            (
+                f"Hallways {p.a} and {p.b} are one corridor: end to end "
+                f"({p.gap_m:.1f} m apart), {p.angle_deg:.1f} deg from parallel, "
+                f"{p.offset_m:.1f} m across where they meet"
+            ),
+            confidence,
+            Through(PENDING, p.a, p.b, p.point),
+            label=f"hallways {p.a}, {p.b} one corridor",
+            geometry=a.segment.centreline().union(b.segment.centreline()),
+            evidence={
+                "angle_deg": p.angle_deg,
+                "gap_m": p.gap_m,
+                "offset_m": p.offset_m,
+                "closest_m": p.closest_m,
             },
         )
 

@@ -30,6 +30,7 @@ KIND_OF_CONSTRAINT = {
     "hallway": "hallway",
     "wall": "wall",
     "angle": "corner",
+    "through": "hallway",
     "room": "room",
     "room_row": "room",
 }

@@ -16,13 +16,14 @@ What is here:
   :func:`accepted_keys_of`;
 - hallway and wall look-ups: :func:`hallway`, :func:`hallway_length`,
   :func:`assign_landmarks`, :func:`hallway_evidence`, :func:`free_walls`,
-  :func:`best_position`;
+  :func:`best_position`, :func:`through_pairs` (segments that continue one another);
 - lengths, angles and transforms: :class:`Line`, :class:`Strip` (a straight strip: an
   axis with an extent along it, as hallway segments and walls are), :func:`angle_between_deg`,
   :func:`angle_diff_pi`, :func:`direction`, :func:`rotate`;
 - shapes: :func:`fit_room_shape`;
 - the solver's constraint types: :class:`HallwayStraight`, :class:`WallLine`,
-  :class:`Angle`, :class:`RoomShape`, :class:`RoomRow` (a common back wall, and
+  :class:`Angle`, :class:`Through` (two hallways, one corridor), :class:`RoomShape`,
+  :class:`RoomRow` (a common back wall, and
   perhaps a module width, for rooms along one side of a hallway; build them with
   ``key=PENDING``: :meth:`Cue.propose` sets the proposal's key), and
   :class:`ConstraintCommand`;
@@ -57,10 +58,12 @@ if TYPE_CHECKING:  # the lazy names below, for type checkers and editors
         HallwayStraight,
         RoomRow,
         RoomShape,
+        Through,
         WallLine,
     )
     from floored.adjust.engine import ConstraintCommand, accepted_keys_of, network_of  # noqa: F401
     from floored.adjust.network import HallwayNetwork, Junction, Segment
+    from floored.adjust.through import ThroughPair, through_pairs  # noqa: F401
     from floored.cues.api import Cue, Proposal
     from floored.mapping.uncorrected import current_map, room_walks  # noqa: F401
     from floored.model import Document
@@ -80,6 +83,7 @@ _LAZY = {
     "HallwayStraight": "floored.adjust.constraints",
     "RoomRow": "floored.adjust.constraints",
     "RoomShape": "floored.adjust.constraints",
+    "Through": "floored.adjust.constraints",
     "WallLine": "floored.adjust.constraints",
     "ConstraintCommand": "floored.adjust.engine",
     "accepted_keys_of": "floored.adjust.engine",
@@ -87,6 +91,8 @@ _LAZY = {
     "HallwayNetwork": "floored.adjust.network",
     "Junction": "floored.adjust.network",
     "Segment": "floored.adjust.network",
+    "ThroughPair": "floored.adjust.through",
+    "through_pairs": "floored.adjust.through",
     "HallwayEvidence": "floored.adjust.assign",
     "SideWall": "floored.adjust.assign",
     "assign_landmarks": "floored.adjust.assign",

@@ -8,6 +8,7 @@ from floored.adjust.constraints import (
     HallwayStraight,
     RoomRow,
     RoomShape,
+    Through,
     WallLine,
     from_json,
     to_json,
@@ -18,6 +19,7 @@ EXAMPLES = [
     WallLine("w:1", ("L1", "L2"), 0.5, 3.0, "S1", -1),
     WallLine("w:2", ("L3",), 1.5, -2.0),
     Angle("a:1", "S1", "S2", 90.0, 90.0, (1.0, 2.0)),
+    Through("t:1", "S1", "S3", (31.0, 23.5)),
     RoomShape(
         "r:1", "R1", "L1", "rect", ((0.0, 0.0), (1.0, 0.0), (1.0, 1.0)), (0.5, 0.0), 0.2, 10.0
     ),

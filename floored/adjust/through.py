@@ -1,0 +1,113 @@
+"""Hallways that continue one another: end to end, nearly parallel, one corridor.
+
+The network (:mod:`floored.adjust.network`) makes one segment of the walks along one
+hallway, but two stretches of one corridor that no walk joins are two segments. That
+happens where people walk from a junction into each arm and back (a T's two arms), and
+the filter placed each arm's walks by matching landmarks: a heading error of a few
+degrees then puts one arm metres beside the other's line where they meet (a simulated
+wing at 45 degrees, seed 5: the east arm's west end 4.7 m north of the west arm's,
+its east end 0.5 m off the west arm's line). Squared, each arm is straight, and the
+plan has a jog the building does not have.
+
+A pair is proposed as one corridor (:class:`~floored.adjust.constraints.Through`) when
+
+- the two run within ``NetworkParams.merge_angle_deg`` of each other (the same
+  tolerance that makes walks one hallway);
+- they lie end to end: along the longer one's axis, the other starts beyond its end
+  (a gap of at most ``merge_gap_m``) or overlaps it by no more than ``reach_m`` and a
+  quarter of the shorter one (more is side by side: a bundle or a second hallway);
+- one comes within ``merge_offset_m`` of the other's axis somewhere along its extent:
+  the two lines cross or touch there, so the offset where they meet is a skew a turn
+  of a few degrees explains. Two parallel hallways a few metres apart over their whole
+  length, a real jog, are not proposed.
+
+Choice beyond the paper: the paper's collinear cue joins the wall segments of one
+line; a line's two stretches that a skew has moved apart are that cue's case too.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from floored.adjust.network import HallwayNetwork, NetworkParams, Segment
+from floored.structure.lines import angle_diff_pi
+
+
+@dataclass(frozen=True)
+class ThroughPair:
+    """Two segments that continue one another: where they meet (the middle of their
+    near ends), the angle between them, their gap along (negative: overlap) and how
+    close one comes to the other's axis."""
+
+    a: str
+    b: str
+    point: tuple[float, float]
+    angle_deg: float
+    gap_m: float
+    closest_m: float
+    offset_m: float
+    """The near ends' distance across the longer one's axis: the jog squaring leaves."""
+
+
+def _closest_approach(a: Segment, b: Segment) -> float:
+    """How close ``b``'s centreline comes to ``a``'s axis over ``b``'s extent (0 when it
+    crosses it)."""
+    off = a.offset(b.ends())
+    if off[0] * off[1] <= 0:
+        return 0.0
+    return float(np.abs(off).min())
+
+
+def through_pair(a: Segment, b: Segment, params: NetworkParams) -> ThroughPair | None:
+    """The pair when ``a`` and ``b`` continue one another (module docstring), else None."""
+    if a.length < b.length:
+        a, b = b, a
+    angle = abs(float(angle_diff_pi(a.phi, b.phi)))
+    if angle > np.radians(params.merge_angle_deg):
+        return None
+    overlap = a.overlap_of(b)
+    if overlap < -params.merge_gap_m or overlap > min(params.reach_m, 0.25 * b.length):
+        return None
+    closest = min(_closest_approach(a, b), _closest_approach(b, a))
+    if closest > params.merge_offset_m:
+        return None
+    ea, eb = a.ends(), b.ends()
+    d = np.hypot(*(ea[:, None, :] - eb[None, :, :]).transpose(2, 0, 1))
+    i, j = np.unravel_index(np.argmin(d), d.shape)
+    point = 0.5 * (ea[i] + eb[j])
+    return ThroughPair(
+        a.id,
+        b.id,
+        (float(point[0]), float(point[1])),
+        float(np.degrees(angle)),
+        float(-overlap),
+        closest,
+        abs(float(a.offset(eb[j][None])[0])),
+    )
+
+
+def through_pairs(net: HallwayNetwork, params: NetworkParams | None = None) -> list[ThroughPair]:
+    """Every pair of the network's segments that continue one another, by segment id.
+
+    Pairs are tested among segments whose centrelines come within ``merge_gap_m`` plus
+    ``reach_m`` of each other (an STRtree query), so a floor of many hallways costs n log n."""
+    import shapely
+
+    params = params or NetworkParams()
+    segs = net.segments
+    if len(segs) < 2:
+        return []
+    lines = [s.centreline() for s in segs]
+    tree = shapely.STRtree(lines)
+    left, right = tree.query(
+        lines, predicate="dwithin", distance=params.merge_gap_m + params.reach_m
+    )
+    out = []
+    for i, j in zip(left.tolist(), right.tolist(), strict=True):
+        if i < j:
+            pair = through_pair(segs[i], segs[j], params)
+            if pair is not None:
+                out.append(pair)
+    return sorted(out, key=lambda p: (p.a, p.b))
