@@ -57,15 +57,23 @@ def bind_along(segment: Segment, points: np.ndarray) -> Binding:
     """Bind points to the two nodes of ``segment`` around their station (linear
     weights), so that a landmark on a hallway's wall moves with that hallway and not
     with the one that crosses it nearby."""
-    points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-    st = np.asarray(segment.stations)
-    nodes = np.asarray(segment.nodes)
-    s = np.clip(segment.station(points), st[0], st[-1])
+    return bind_along_chain(
+        segment.nodes, segment.stations, segment.station(np.asarray(points, dtype=np.float64))
+    )
+
+
+def bind_along_chain(nodes: list[int], stations: list[float], s: np.ndarray) -> Binding:
+    """Bind points at stations ``s`` along a chain of ``nodes`` at ``stations`` to the
+    two nodes around each (linear weights; beyond the ends, to the end node)."""
+    s = np.asarray(s, dtype=np.float64).reshape(-1)
+    st = np.asarray(stations, dtype=np.float64)
+    nodes_a = np.asarray(nodes)
+    s = np.clip(s, st[0], st[-1])
     if len(st) == 1:
-        return Binding(np.repeat(nodes[None, :1], len(points), 0), np.ones((len(points), 1)))
+        return Binding(np.repeat(nodes_a[None, :1], len(s), 0), np.ones((len(s), 1)))
     k = np.clip(np.searchsorted(st, s, side="right") - 1, 0, len(st) - 2)
     f = (s - st[k]) / np.maximum(st[k + 1] - st[k], 1e-9)
-    return Binding(np.column_stack([nodes[k], nodes[k + 1]]), np.column_stack([1.0 - f, f]))
+    return Binding(np.column_stack([nodes_a[k], nodes_a[k + 1]]), np.column_stack([1.0 - f, f]))
 
 
 def stack(bindings: list[Binding]) -> Binding:

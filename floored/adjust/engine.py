@@ -12,10 +12,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from floored.adjust.anchor import anchored
-from floored.adjust.constraints import PLACED_ON_PLAN, Constraint, from_json, to_json
+from floored.adjust.constraints import PLACED_ON_PLAN, Constraint, Through, from_json, to_json
 from floored.adjust.network import HallwayNetwork, build_network
 from floored.adjust.plan import build_plan, landmark_evidence
 from floored.adjust.solver import Solution, solve
+from floored.adjust.through import corridor_network
 from floored.commands import Command, MapCommand
 from floored.mapping import build_uncorrected_map
 from floored.model import Document, FloorMap
@@ -80,7 +81,7 @@ class Solved:
 def solve_document(doc: Document, constraints: list[Constraint] | None = None) -> Solved:
     """The plan for ``constraints`` (the document's accepted ones by default)."""
     constraints = accepted_constraints(doc) if constraints is None else constraints
-    net = network_of(doc)
+    net = _network_for(doc, network_of(doc), constraints)
     if not constraints or len(net.nodes) == 0:
         plan = build_uncorrected_map(doc)
         carry_room_attributes(doc.map, plan)
@@ -89,6 +90,24 @@ def solve_document(doc: Document, constraints: list[Constraint] | None = None) -
     plan, notes = build_plan(doc, net, sol, constraints)
     carry_room_attributes(doc.map, plan)  # a room's name and use outlive the solve
     return Solved(plan, sol, notes)
+
+
+def _network_for(
+    doc: Document, net: HallwayNetwork, constraints: list[Constraint]
+) -> HallwayNetwork:
+    """The network the accepted corridors (:class:`Through`) solve on
+    (:func:`~floored.adjust.through.corridor_network`), remembered per set of them so
+    that a solution remembered for it is found again."""
+    throughs = frozenset(c for c in constraints if isinstance(c, Through))
+    if not throughs:
+        return net
+    cache: dict = doc.__dict__.setdefault("_corridor_networks", {})
+    key = (id(net), throughs)
+    if key not in cache:
+        if len(cache) >= SOLUTIONS_KEPT:
+            cache.pop(next(iter(cache)))
+        cache[key] = corridor_network(net, sorted(throughs, key=lambda c: c.key))
+    return cache[key]
 
 
 SOLUTIONS_KEPT = 8

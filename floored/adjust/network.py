@@ -154,6 +154,10 @@ class HallwayNetwork:
     the plan keeps as it was walked."""
     width: float
     """The floor's typical hallway width estimated from the uncorrected map."""
+    released: list[tuple[str, int]] = field(default_factory=list)
+    """(segment, node) pairs of nodes taken off a segment's chain that its walks still
+    lie near (a corridor's false junction, :mod:`floored.adjust.through`): those walks
+    are warped along their segment, not with the node."""
 
     def segment(self, segment_id: str) -> Segment:
         """The segment with this id (KeyError when there is none)."""

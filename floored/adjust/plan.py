@@ -27,7 +27,7 @@ from shapely.geometry import LineString, Point, Polygon
 from shapely.ops import nearest_points
 
 from floored.adjust.constraints import HALLWAY_SIDES, Angle, Constraint, RoomShape, hallway_wall_id
-from floored.adjust.deformation import Binding, bind_nearest, stack, warp_points
+from floored.adjust.deformation import Binding, bind_along_chain, bind_nearest, stack, warp_points
 from floored.adjust.nearby import NearbyArea
 from floored.adjust.network import HallwayNetwork
 from floored.adjust.room_rows import with_room_rows
@@ -135,9 +135,66 @@ def warped_walks(doc: Document, net: HallwayNetwork, sol: Solution) -> dict[int,
         moved = allpts
     else:
         binding = walk_binding(doc, net.nodes, allpts)
+        if net.released:
+            firsts = np.concatenate([[0], np.cumsum([len(p) for p in pts])[:-1]])
+            starts = {doc.traces[k].id: int(f) for k, f in zip(keys, firsts, strict=True)}
+            binding = _along_released(binding, starts, allpts, released_runs(doc, net))
         moved = warp_points(binding, allpts, net.nodes, sol.rotation, sol.translation)[0]
     cuts = np.cumsum([len(p) for p in pts])[:-1]
     return dict(zip(keys, np.split(moved, cuts), strict=True))
+
+
+def released_runs(doc: Document, net: HallwayNetwork) -> list[dict]:
+    """The walk runs warped along their segment instead of with a node the segment no
+    longer holds (``HallwayNetwork.released``), in the plan's adjustment record, so
+    that :func:`plan_traces` warps the walks as the plan was drawn from them."""
+    out = []
+    for arm, node in net.released:
+        seg = net.segment(arm)
+        for ti, i, j in seg.runs:
+            out.append(
+                {
+                    "trace": doc.traces[ti].id,
+                    "first": int(i),
+                    "last": int(j),
+                    "node": int(node),
+                    "nodes": [int(n) for n in seg.nodes],
+                    "stations": [round(float(v), 4) for v in seg.stations],
+                    "phi": round(float(seg.phi), 8),
+                    "centre": [round(float(v), 4) for v in seg.centre],
+                }
+            )
+    return out
+
+
+def _along_released(
+    binding: Binding, starts: dict[str, int], allpts: np.ndarray, runs: list[dict]
+) -> Binding:
+    """``binding`` with the points of each released run (:func:`released_runs`) that
+    were bound to its released node bound along its segment's chain instead;
+    ``starts``: each walk's first row in ``allpts`` by trace id."""
+    nodes, weights = binding.nodes.copy(), binding.weights.copy()
+    for run in runs:
+        first = starts.get(run["trace"])
+        if first is None:
+            continue
+        r = np.arange(first + run["first"], first + run["last"] + 1)
+        r = r[(r < len(allpts))]
+        r = r[(nodes[r] == run["node"]).any(axis=1)]
+        if not len(r):
+            continue
+        u = np.array([np.cos(run["phi"]), np.sin(run["phi"])])
+        s = (allpts[r] - np.asarray(run["centre"], dtype=np.float64)) @ u
+        along = bind_along_chain(run["nodes"], run["stations"], s)
+        k = along.nodes.shape[1]
+        if k > nodes.shape[1]:
+            nodes = np.pad(nodes, ((0, 0), (0, k - nodes.shape[1])))
+            weights = np.pad(weights, ((0, 0), (0, k - weights.shape[1])))
+        nodes[r] = 0
+        weights[r] = 0.0
+        nodes[r, :k] = along.nodes
+        weights[r, :k] = along.weights
+    return Binding(nodes, weights)
 
 
 def walk_shifts(
@@ -268,7 +325,16 @@ def plan_traces(doc: Document, plan: FloorMap, kind: str | None = None) -> list[
     if len(nodes) == 0 or len(nodes) != len(rot) or len(nodes) != len(tr) or not traces:
         return traces
     allpts = np.vstack(traces)
-    moved = warp_points(walk_binding(doc, nodes, allpts), allpts, nodes, rot, tr)[0]
+    binding = walk_binding(doc, nodes, allpts)
+    runs = adj.get("released_runs")
+    if isinstance(runs, list) and runs:
+        firsts = np.concatenate([[0], np.cumsum([len(t) for t in traces])[:-1]])
+        starts = {t.id: int(f) for t, f in zip(chosen, firsts, strict=True)}
+        try:
+            binding = _along_released(binding, starts, allpts, runs)
+        except (KeyError, TypeError, ValueError, IndexError):  # a hand-edited record
+            pass
+    moved = warp_points(binding, allpts, nodes, rot, tr)[0]
     walks = adj.get("walk_shifts")
     walks = walks if isinstance(walks, dict) else {}
     out, k = [], 0
@@ -904,6 +970,7 @@ def build_plan(
                     for tid, keys in walks.items()
                 },
                 "standard_errors": standard_errors(sol, landmarks, doc),
+                **({"released_runs": released_runs(doc, net)} if net.released else {}),
             },
         },
     )

@@ -198,67 +198,6 @@ def _tie_orientations(
     return root, tie, loose
 
 
-JOIN_REACH_M = 10.0
-"""A corridor's two hallways (:class:`Through`) that each meet one third hallway within
-this of where they meet (a wide junction and the skewed arm's few metres) meet it at
-one junction."""
-
-
-def joined_junctions(
-    net: HallwayNetwork, throughs: list[Through]
-) -> tuple[set[tuple[int, int]], list[tuple[int, int]]]:
-    """The deformation graph's edges that a corridor (:class:`Through`) takes away, and
-    the edges that bridge them.
-
-    Where the corridor's two hallways ``a`` and ``b`` each meet the same third hallway
-    ``c`` near where they meet each other, the input put one junction in two places
-    along ``c``: a wing's T split into an L at the wing's end and a T metres up the
-    wing, where the skewed arm's line crosses it (a simulated wing at 45 degrees, seed
-    5: 6.2 m apart). The junction nearer ``c``'s end is the real one (``c``'s walks
-    reach it). The other is where the skewed arm happened to cross ``c``: held there,
-    it pins that arm to the wrong place on ``c`` and its stations along both (held, the
-    arm came back to the west arm's line by sliding 4.4 m along itself). So it is taken
-    off both chains, its neighbours on each joined by an edge instead; the corridor's
-    own residual then puts the arm on the other's line.
-    """
-    by_seg: dict[str, list] = {}
-    for j in net.junctions:
-        for sid in j.segments:
-            by_seg.setdefault(sid, []).append(j)
-    dropped: set[tuple[int, int]] = set()
-    bridges: list[tuple[int, int]] = []
-    for c in throughs:
-        point = np.asarray(c.point, dtype=float)
-        near = {
-            sid: [j for j in by_seg.get(sid, []) if np.hypot(*(j.point - point)) <= JOIN_REACH_M]
-            for sid in (c.a, c.b)
-        }
-        for ja in near[c.a]:
-            third = next(s for s in ja.segments if s != c.a)
-            for jb in near[c.b]:
-                if third not in jb.segments or third in (c.a, c.b) or ja.node == jb.node:
-                    continue
-                seg = net.segment(third)
-                order = {n: k for k, n in enumerate(seg.nodes)}
-                if ja.node not in order or jb.node not in order:
-                    continue
-                ends = (0, len(seg.nodes) - 1)
-                to_end = {n: min(abs(order[n] - e) for e in ends) for n in (ja.node, jb.node)}
-                _, off = sorted((ja.node, jb.node), key=lambda n: (to_end[n], n))
-                own = c.a if off == ja.node else c.b
-                for chain_of in (seg, net.segment(own)):
-                    nodes = chain_of.nodes
-                    if off not in nodes:
-                        continue
-                    k = nodes.index(off)
-                    around = [nodes[i] for i in (k - 1, k + 1) if 0 <= i < len(nodes)]
-                    for n in around:
-                        dropped.add((min(n, off), max(n, off)))
-                    if len(around) == 2:
-                        bridges.append((around[0], around[1]))
-    return dropped, bridges
-
-
 def _line_distance(
     p: np.ndarray, theta: np.ndarray, centre: np.ndarray, rho: np.ndarray
 ) -> np.ndarray:
@@ -354,13 +293,8 @@ def solve(
     def tx_col(i: np.ndarray) -> np.ndarray:
         return T0 + 2 * np.asarray(i)
 
-    # ARAP edges, but for those a corridor's joined junctions close up.
-    dropped, bridges = joined_junctions(net, throughs)
-    edges = net.edges
-    if dropped:
-        edges = edges[[(int(u), int(v)) not in dropped for u, v in edges]]
-        edges = np.vstack([edges, np.array(bridges, dtype=int).reshape(-1, 2)])
-    ei, ej = edges[:, 0], edges[:, 1]
+    # ARAP edges.
+    ei, ej = net.edges[:, 0], net.edges[:, 1]
     e_len = np.hypot(*(g[ej] - g[ei]).T)
     e_sd = SIGMA["arap_m"] + ARAP_PER_M * e_len
     # Gauge.

@@ -27,11 +27,12 @@ line; a line's two stretches that a skew has moved apart are that cue's case too
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
-from floored.adjust.network import HallwayNetwork, NetworkParams, Segment
+from floored.adjust.constraints import Through
+from floored.adjust.network import HallwayNetwork, Junction, NetworkParams, Segment
 from floored.structure.lines import angle_diff_pi
 
 
@@ -111,3 +112,102 @@ def through_pairs(net: HallwayNetwork, params: NetworkParams | None = None) -> l
             if pair is not None:
                 out.append(pair)
     return sorted(out, key=lambda p: (p.a, p.b))
+
+
+JOIN_REACH_M = 10.0
+"""A corridor's two hallways that each meet one third hallway within this of where they
+meet (a wide junction and the skewed arm's few metres) meet it at one junction."""
+SQUARE_DEG = 45.0
+"""The angles buildings are laid out at are multiples of this (right angles, diagonals)."""
+
+
+def _off_square(j: Junction) -> float:
+    return abs(j.angle_deg - SQUARE_DEG * round(j.angle_deg / SQUARE_DEG))
+
+
+def false_junctions(net: HallwayNetwork, throughs: list[Through]) -> list[tuple[str, int]]:
+    """The (arm, node) of each corridor's false junction.
+
+    Where the corridor's two hallways ``a`` and ``b`` each meet the same third hallway
+    ``c`` near where they meet each other, the input put one junction in two places
+    along ``c``: where the straight arm meets it and, metres away, where the skewed
+    arm's line crosses it (wing45 seed 5: the wing's L at its end and a T 6.2 m up the
+    wing). The false one is the one further from a multiple of :data:`SQUARE_DEG` (the
+    skewed arm crosses ``c`` skewed: 49.0 degrees against 44.6); when both are as
+    square (within half a degree), the one further from ``c``'s ends (``c``'s walks
+    reach the real one at its end)."""
+    by_seg: dict[str, list[Junction]] = {}
+    for j in net.junctions:
+        for sid in j.segments:
+            by_seg.setdefault(sid, []).append(j)
+    out: list[tuple[str, int]] = []
+    for c in throughs:
+        point = np.asarray(c.point, dtype=float)
+        near = {
+            sid: [j for j in by_seg.get(sid, []) if np.hypot(*(j.point - point)) <= JOIN_REACH_M]
+            for sid in (c.a, c.b)
+        }
+        for ja in near[c.a]:
+            third = next(s for s in ja.segments if s != c.a)
+            for jb in near[c.b]:
+                if third not in jb.segments or third in (c.a, c.b) or ja.node == jb.node:
+                    continue
+                nodes = net.segment(third).nodes
+                if ja.node not in nodes or jb.node not in nodes:
+                    continue
+                da, db = _off_square(ja), _off_square(jb)
+                if abs(da - db) > 0.5:
+                    false_a = da > db
+                else:
+                    end = {
+                        n: min(nodes.index(n), len(nodes) - 1 - nodes.index(n))
+                        for n in (ja.node, jb.node)
+                    }
+                    false_a = end[ja.node] > end[jb.node]
+                arm, node = (c.a, ja.node) if false_a else (c.b, jb.node)
+                if (arm, node) not in out:
+                    out.append((arm, node))
+    return out
+
+
+def corridor_network(net: HallwayNetwork, throughs: list[Through]) -> HallwayNetwork:
+    """``net`` with each corridor's false junction (:func:`false_junctions`) taken off
+    its arm: the node leaves the arm's chain (its neighbours on it are joined by an edge
+    instead), so it is a node of the third hallway only. Held on the arm, it pinned the
+    arm's end to the wrong place on the third hallway; taken off both, its neighbours'
+    walks and landmarks followed it wherever the two pulled it (4.3 m along a crossed
+    street). The arm's walks near it are warped along the arm
+    (``HallwayNetwork.released``; with the node, they stayed on the wing, a 6.7 m²
+    triangle of hallway beside it). ``net`` itself when there is nothing to take off."""
+    off = false_junctions(net, throughs)
+    if not off:
+        return net
+    segments = list(net.segments)
+    index = {s.id: k for k, s in enumerate(segments)}
+    dropped: set[tuple[int, int]] = set()
+    bridges: list[tuple[int, int]] = []
+    for arm, node in off:
+        seg = segments[index[arm]]
+        if node not in seg.nodes or len(seg.nodes) < 3:
+            continue
+        k = seg.nodes.index(node)
+        around = [seg.nodes[i] for i in (k - 1, k + 1) if 0 <= i < len(seg.nodes)]
+        dropped |= {(min(n, node), max(n, node)) for n in around}
+        if len(around) == 2:
+            bridges.append((min(around), max(around)))
+        segments[index[arm]] = replace(
+            seg,
+            nodes=seg.nodes[:k] + seg.nodes[k + 1 :],
+            stations=seg.stations[:k] + seg.stations[k + 1 :],
+        )
+    edges = [tuple(e) for e in net.edges.tolist() if tuple(e) not in dropped]
+    edges = sorted(set(edges) | set(bridges))
+    return HallwayNetwork(
+        segments,
+        net.junctions,
+        net.nodes,
+        np.array(edges, dtype=int).reshape(-1, 2),
+        net.loose_points,
+        net.width,
+        released=net.released + off,
+    )

@@ -19,6 +19,7 @@ from floored.cues.toolkit import (
     PENDING,
     HallwayEvidence,
     HallwayStraight,
+    NetworkParams,
     SideWall,
     Strip,
     Through,
@@ -42,10 +43,11 @@ SHORT_HALLWAY_FACTOR = 0.6
 """... and its confidence is scaled by this."""
 THROUGH_CONFIDENCE = 0.6
 """How sure two hallways that continue one another are one corridor, at best (as sure
-as a hallway seen in traces alone); less the more of a jog squaring would leave
-between them, by :data:`THROUGH_JOG_WIDTHS`."""
-THROUGH_JOG_WIDTHS = 4.0
-"""... the confidence falls linearly to zero at a jog of this many hallway widths."""
+as a hallway seen in traces alone): when one's line crosses the other's, so that a
+turn of a few degrees explains the jog between them where they meet, however large
+that jog (a 4.7 m jog on wing45 seed 5 is a 4.4 degree skew over the arm's 68 m).
+Less the further apart the lines stay (to nothing at ``merge_offset_m``) and the more
+degrees the skew takes (to half at ``merge_angle_deg``)."""
 WALL_BEYOND_M = 1.0
 """A proposed wall is drawn this far past its outermost landmarks (a landmark is rarely
 at the very end of its wall)."""
@@ -148,16 +150,18 @@ class CollinearWalls(Cue):
         )
 
     def _through(self, p: ThroughPair, a: HallwayEvidence, b: HallwayEvidence) -> Proposal:
-        width = 0.5 * (a.width + b.width)
-        jog = p.offset_m / max(width, 0.1)
-        confidence = THROUGH_CONFIDENCE * max(0.0, 1.0 - jog / THROUGH_JOG_WIDTHS)
+        params = NetworkParams()
+        apart = min(1.0, p.closest_m / params.merge_offset_m)
+        skew = min(1.0, p.angle_deg / params.merge_angle_deg)
+        confidence = THROUGH_CONFIDENCE * (1.0 - apart) * (1.0 - 0.5 * skew)
+        along = f"{p.gap_m:.1f} m apart" if p.gap_m >= 0 else f"overlapping {-p.gap_m:.1f} m"
         return self.propose(
             "through",
             (p.a, p.b),
             (
-                f"Hallways {p.a} and {p.b} are one corridor: end to end "
-                f"({p.gap_m:.1f} m apart), {p.angle_deg:.1f} deg from parallel, "
-                f"{p.offset_m:.1f} m across where they meet"
+                f"Hallways {p.a} and {p.b} are one corridor: end to end ({along}), "
+                f"{p.angle_deg:.1f} deg from parallel, {p.offset_m:.1f} m across where "
+                "they meet"
             ),
             confidence,
             Through(PENDING, p.a, p.b, p.point),

@@ -62,7 +62,12 @@ if TYPE_CHECKING:  # the lazy names below, for type checkers and editors
         WallLine,
     )
     from floored.adjust.engine import ConstraintCommand, accepted_keys_of, network_of  # noqa: F401
-    from floored.adjust.network import HallwayNetwork, Junction, Segment
+    from floored.adjust.network import (
+        HallwayNetwork,
+        Junction,
+        NetworkParams,  # noqa: F401
+        Segment,
+    )
     from floored.adjust.through import ThroughPair, through_pairs  # noqa: F401
     from floored.cues.api import Cue, Proposal
     from floored.mapping.uncorrected import current_map, room_walks  # noqa: F401
@@ -90,6 +95,7 @@ _LAZY = {
     "network_of": "floored.adjust.engine",
     "HallwayNetwork": "floored.adjust.network",
     "Junction": "floored.adjust.network",
+    "NetworkParams": "floored.adjust.network",
     "Segment": "floored.adjust.network",
     "ThroughPair": "floored.adjust.through",
     "through_pairs": "floored.adjust.through",

@@ -9,13 +9,19 @@ landmarks with a heading error would be: its west end 4.2 m up the wing.
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from adjust_floors import rotate_about, walked_floor
 from test_walks_and_doors import _registry
 
 from floored.adjust.constraints import Through
 from floored.adjust.engine import accepted_constraints, solve_document
 from floored.adjust.network import NetworkParams, Segment, build_network
-from floored.adjust.through import through_pair, through_pairs
+from floored.adjust.through import (
+    corridor_network,
+    false_junctions,
+    through_pair,
+    through_pairs,
+)
 from floored.builtin_cues.corners import RightAngleCorners
 from floored.builtin_cues.walls import CollinearWalls
 from floored.io.native import parse_document
@@ -24,8 +30,14 @@ from floored.pipeline import optimize
 T_FLOOR = [((0, 0), (30, 0)), ((30, 0), (30, 30)), ((30, 0), (90, 0))]
 
 
+X_FLOOR = [((0, 0), (30, 0)), ((30, -30), (30, 30)), ((30, 0), (90, 0))]
+"""The same corridor crossed at x = 30 by a street from y = -30 to 30."""
+
+
 def _skewed_east_arm(degrees: float = -4.0):
-    return rotate_about((90.0, 0.0), degrees, where=lambda p: p[:, 0] > 30.5)
+    """The east arm's walk and landmarks (east of the wing's east wall at x = 31.25)
+    turned about the arm's far end."""
+    return rotate_about((90.0, 0.0), degrees, where=lambda p: p[:, 0] > 32.0)
 
 
 def _segment(p0, p1, sid: str) -> Segment:
@@ -61,8 +73,11 @@ def test_end_to_end_arms_whose_lines_cross_are_a_pair_and_a_real_jog_is_not():
     assert through_pair(west, _segment((30, 0), (60, 20), "S5"), params) is None
 
 
-def test_the_skewed_arm_of_a_t_is_made_one_corridor_with_the_other():
-    doc = parse_document(walked_floor(T_FLOOR, _skewed_east_arm(), spacing=8.0))
+@pytest.mark.parametrize("floor, degrees", [(T_FLOOR, -4.0), (X_FLOOR, -5.0)])
+def test_the_skewed_arm_is_made_one_corridor_with_the_other(floor, degrees):
+    """At a T (the wing's L at its end and the skewed arm's T up it) and at an X (two
+    crossings of the street, 5.2 m apart): the skewed arm's false junction goes."""
+    doc = parse_document(walked_floor(floor, _skewed_east_arm(degrees), spacing=8.0))
     net = build_network(doc)
     pairs = through_pairs(net)
     assert len(pairs) == 1, pairs
@@ -85,14 +100,17 @@ def test_the_skewed_arm_of_a_t_is_made_one_corridor_with_the_other():
     shift = np.median(dy["west"])
     assert abs(np.median(dy["east"]) - shift) < 0.3
     assert np.percentile(np.abs(np.array(dy["east"]) - shift), 90) < 0.4
+    # The wing or street keeps its landmarks where they were along it.
+    along = [abs(lm.y - truth[lm.id][1]) for lm in doc.map.landmarks if abs(truth[lm.id][1]) > 3]
+    assert np.percentile(along, 90) < 1.2, np.round(along, 2)
     # Without it, squaring leaves the jog: the test sees the constraint's work.
     rest = [c for c in accepted if not isinstance(c, Through)]
     assert _jog(doc, solve_document(doc, rest).solution, a, b, 30.0) > 1.5
 
 
-def test_the_solvers_jacobian_holds_with_a_corridor_and_its_joined_junctions(monkeypatch):
-    """Against central differences: the corridor's offset residual, the wing's
-    junction taken off the chains and the bridging edges."""
+def test_the_solvers_jacobian_holds_with_a_corridor(monkeypatch):
+    """Against central differences: the corridor's offset residual and its tied turn,
+    on the network without the false junction."""
     from scipy.optimize._numdiff import approx_derivative
 
     import floored.adjust.solver as solver
@@ -107,13 +125,82 @@ def test_the_solvers_jacobian_holds_with_a_corridor_and_its_joined_junctions(mon
 
     monkeypatch.setattr(solver, "least_squares", spy)
     optimize(doc, _registry(CollinearWalls, RightAngleCorners))
-    assert any(isinstance(c, Through) for c in accepted_constraints(doc))
-    net = build_network(doc)
     throughs = [c for c in accepted_constraints(doc) if isinstance(c, Through)]
-    dropped, bridges = solver.joined_junctions(net, throughs)
-    assert dropped and bridges
+    assert throughs
+    net = build_network(doc)
+    assert corridor_network(net, throughs).edges.tolist() != net.edges.tolist()
     rng = np.random.default_rng(2)
     for x in (seen["x0"], seen["x0"] + rng.normal(0, 0.02, len(seen["x0"]))):
         analytic = seen["jac"](x).toarray()
         numeric = approx_derivative(seen["fun"], x, method="3-point")
         assert np.abs(analytic - numeric).max() < 1e-6 * max(1.0, np.abs(numeric).max())
+
+
+def test_the_false_junction_leaves_the_skewed_arm_only():
+    doc = parse_document(walked_floor(T_FLOOR, _skewed_east_arm(), spacing=8.0))
+    net = build_network(doc)
+    (pair,) = through_pairs(net)
+    through = Through("t", pair.a, pair.b, pair.point)
+    ((arm, node),) = false_junctions(net, [through])
+    # The skewed arm is the east one (x > 30), its false junction the T up the wing.
+    assert net.segment(arm).middle()[0] > 40
+    assert net.nodes[node][1] > 3.0
+    moved = corridor_network(net, [through])
+    assert node not in moved.segment(arm).nodes
+    wing = next(s for s in moved.segments if s.id not in (pair.a, pair.b))
+    assert node in wing.nodes  # still the wing's
+    assert not any(
+        node in e and set(e) & set(moved.segment(arm).nodes) for e in moved.edges.tolist()
+    )
+
+
+def test_the_corridor_is_proposed_and_taking_it_back_restores_the_plan_exactly():
+    from floored.adjust.engine import ConstraintCommand, accepted_keys_of
+    from floored.commands import History
+    from floored.pipeline import propose
+
+    doc = parse_document(walked_floor(T_FLOOR, _skewed_east_arm(), spacing=8.0))
+    proposals = propose(doc, CollinearWalls).proposals
+    through = [p for p in proposals if p.code == "through"]
+    assert len(through) == 1
+    assert through[0].kind == "hallway"
+    assert "one corridor" in through[0].message and "4.2 m across" in through[0].message
+    history = History(doc)
+    rest = [c for p in proposals if p.code != "through" for c in p.fix().constraints]
+    history.push(ConstraintCommand("walls", rest))
+    before = sorted((e.id, e.x, e.y) for e in doc.map.landmarks)
+    command = through[0].fix()
+    history.push(command)
+    assert through[0].key in accepted_keys_of(doc)
+    assert sorted((e.id, e.x, e.y) for e in doc.map.landmarks) != before
+    history.push(ConstraintCommand("take back", command.constraints, remove=True))
+    assert sorted((e.id, e.x, e.y) for e in doc.map.landmarks) == before
+
+
+def test_the_simulated_wing_whose_east_arm_the_input_put_up_the_wing():
+    """wing45 seed 5 (the accuracy bench's floor): the east arm's walks start 4.7 m up
+    the wing. One corridor again, it is better than its input, and the arm's walks near
+    the false junction go with the arm (with the junction, a triangle of hallway was
+    left beside the wing)."""
+    import shapely
+
+    from floored.evaluate import evaluate_map
+    from floored.mapping import build_uncorrected_map
+    from floored.registry import Registry
+    from floored.sim.buildings import BUILDINGS
+    from floored.sim.simulate import simulate
+
+    doc = parse_document(simulate(BUILDINGS["wing45"](), seed=5, n_particles=500))
+    before = evaluate_map(build_uncorrected_map(doc), doc.truth)
+    optimize(doc, Registry.discover())
+    assert any(isinstance(c, Through) for c in accepted_constraints(doc))
+    after = evaluate_map(doc.map, doc.truth)
+    assert after.location_error_m.p90 < 0.6 * before.location_error_m.p90
+    assert after.hallway.f_score > before.hallway.f_score + 0.1
+    truth = shapely.union_all([shapely.Polygon(h.polygon) for h in doc.truth.hallways])
+    plan = shapely.union_all([shapely.Polygon(h.polygon) for h in doc.map.hallways])
+    assert plan.difference(truth.buffer(1.0)).area < 0.5
+    # The checks warp the walks from the plan's record as the plan was drawn from them.
+    from floored.checks import check_plan
+
+    assert check_plan(doc, doc.map).trace_coverage > 0.995
