@@ -186,10 +186,12 @@ def corridor_network(net: HallwayNetwork, throughs: list[Through]) -> HallwayNet
     index = {s.id: k for k, s in enumerate(segments)}
     dropped: set[tuple[int, int]] = set()
     bridges: list[tuple[int, int]] = []
+    released: list[tuple[str, int]] = []
     for arm, node in off:
         seg = segments[index[arm]]
         if node not in seg.nodes or len(seg.nodes) < 3:
-            continue
+            continue  # an arm of one edge keeps its junction: nothing would hold it
+        released.append((arm, node))
         k = seg.nodes.index(node)
         around = [seg.nodes[i] for i in (k - 1, k + 1) if 0 <= i < len(seg.nodes)]
         dropped |= {(min(n, node), max(n, node)) for n in around}
@@ -200,6 +202,8 @@ def corridor_network(net: HallwayNetwork, throughs: list[Through]) -> HallwayNet
             nodes=seg.nodes[:k] + seg.nodes[k + 1 :],
             stations=seg.stations[:k] + seg.stations[k + 1 :],
         )
+    if not released:
+        return net
     edges = [tuple(e) for e in net.edges.tolist() if tuple(e) not in dropped]
     edges = sorted(set(edges) | set(bridges))
     return HallwayNetwork(
@@ -209,5 +213,5 @@ def corridor_network(net: HallwayNetwork, throughs: list[Through]) -> HallwayNet
         np.array(edges, dtype=int).reshape(-1, 2),
         net.loose_points,
         net.width,
-        released=net.released + off,
+        released=net.released + released,
     )
