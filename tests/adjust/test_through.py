@@ -111,29 +111,16 @@ def test_the_skewed_arm_is_made_one_corridor_with_the_other(floor, degrees):
 def test_the_solvers_jacobian_holds_with_a_corridor(monkeypatch):
     """Against central differences: the corridor's offset residual and its tied turn,
     on the network without the false junction."""
-    from scipy.optimize._numdiff import approx_derivative
-
-    import floored.adjust.solver as solver
+    from jacobian_check import assert_jacobian_matches, spy_on_solves
 
     doc = parse_document(walked_floor(T_FLOOR, _skewed_east_arm(), spacing=8.0))
-    seen = {}
-    real = solver.least_squares
-
-    def spy(fun, x0, jac=None, **kw):
-        seen.update(fun=fun, jac=jac, x0=x0)
-        return real(fun, x0, jac=jac, **kw)
-
-    monkeypatch.setattr(solver, "least_squares", spy)
+    seen = spy_on_solves(monkeypatch)
     optimize(doc, _registry(CollinearWalls, RightAngleCorners))
     throughs = [c for c in accepted_constraints(doc) if isinstance(c, Through)]
     assert throughs
     net = build_network(doc)
     assert corridor_network(net, throughs).edges.tolist() != net.edges.tolist()
-    rng = np.random.default_rng(2)
-    for x in (seen["x0"], seen["x0"] + rng.normal(0, 0.02, len(seen["x0"]))):
-        analytic = seen["jac"](x).toarray()
-        numeric = approx_derivative(seen["fun"], x, method="3-point")
-        assert np.abs(analytic - numeric).max() < 1e-6 * max(1.0, np.abs(numeric).max())
+    assert_jacobian_matches(seen, seed=2)
 
 
 def test_the_false_junction_leaves_the_skewed_arm_only():

@@ -172,9 +172,7 @@ def test_the_solvers_analytic_jacobian_is_the_derivative_of_its_residuals(monkey
     """Against central differences, on a squared loop (a loop-closing angle stays a
     residual) with a walk bundle beside one side and wall landmarks on every hallway."""
     from adjust_floors import LOOP
-    from scipy.optimize._numdiff import approx_derivative
-
-    import floored.adjust.solver as solver
+    from jacobian_check import assert_jacobian_matches, spy_on_solves
 
     data = walked_floor(LOOP)
     s = np.arange(2.0, 38.0, 0.7)
@@ -182,21 +180,10 @@ def test_the_solvers_analytic_jacobian_is_the_derivative_of_its_residuals(monkey
         {"id": "T9", "kind": "hallway", "points": np.column_stack([s, s * 0 + 3.0]).tolist()}
     )
     doc = parse_document(data)
-    seen = {}
-    real = solver.least_squares
-
-    def spy(fun, x0, jac=None, **kw):
-        seen.update(fun=fun, jac=jac, x0=x0)
-        return real(fun, x0, jac=jac, **kw)
-
-    monkeypatch.setattr(solver, "least_squares", spy)
+    seen = spy_on_solves(monkeypatch)
     optimize(doc, _registry(CollinearWalls, RightAngleCorners))
     assert any(seg.chains for seg in build_network(doc).segments)
-    rng = np.random.default_rng(1)
-    for x in (seen["x0"], seen["x0"] + rng.normal(0, 0.02, len(seen["x0"]))):
-        analytic = seen["jac"](x).toarray()
-        numeric = approx_derivative(seen["fun"], x, method="3-point")
-        assert np.abs(analytic - numeric).max() < 1e-6 * max(1.0, np.abs(numeric).max())
+    assert_jacobian_matches(seen, seed=1)
 
 
 def test_a_room_is_entered_only_where_the_hallway_leaves_it_its_door_side():
