@@ -96,7 +96,6 @@ def require_georef(doc: Document, fmt: str) -> dict[str, float]:
     """The document's georef, or InputError (exit 2) saying how to give one."""
     if doc.georef is None:
         raise InputError(f"the {fmt} export {GEOREF_HELP}")
-    check_georef_reach(doc)
     return doc.georef
 
 
@@ -108,8 +107,10 @@ def _oriented(geom: BaseGeometry) -> Polygon | MultiPolygon | None:
 
 
 def indoor_plan(doc: Document) -> IndoorPlan:
-    """The document's current map as rooms, hallways and doors placed on the outlines."""
+    """The document's current map as rooms, hallways and doors placed on the outlines;
+    InputError when it lies beyond its georef's reach (:func:`check_georef_reach`)."""
     m = current_map(doc)
+    check_georef_reach(doc, m)
     rooms: list[IndoorArea] = []
     for r in m.rooms:
         ring = (

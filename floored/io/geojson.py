@@ -29,7 +29,7 @@ from floored.errors import InputError, OutputError
 from floored.geometry import circle_ring
 from floored.io.atomic import write_bytes_atomic
 from floored.mapping import current_map
-from floored.model import Document, Landmark
+from floored.model import Document, FloorMap, Landmark
 from floored.model.attributes import (
     DOOR_TYPE_KEY,
     DOOR_WIDTH_KEY,
@@ -78,12 +78,13 @@ plan beyond it is in some other grid's coordinates (a UTM northing puts it 5,000
 away, beyond the pole), and its export would be nowhere near the building."""
 
 
-def check_georef_reach(doc: Document) -> None:
-    """InputError (at ``georef``) when the document's plan lies farther than
-    ``GEOREF_REACH_M`` from its georef origin; nothing without a georef."""
+def check_georef_reach(doc: Document, m: FloorMap) -> None:
+    """InputError (at ``georef``) when ``m``, the document's plan as exported, lies
+    farther than ``GEOREF_REACH_M`` from its georef origin; nothing without a georef.
+    The caller passes the plan it exports: a raw input's uncorrected map costs seconds
+    on a large floor, and is built once."""
     if doc.georef is None:
         return
-    m = current_map(doc)
     rings = [h.polygon for h in m.hallways] + [r.polygon for r in m.rooms]
     rings.append(np.array([[e.x, e.y] for e in m.landmarks]).reshape(-1, 2))
     xy = np.vstack([np.asarray(r, dtype=np.float64).reshape(-1, 2) for r in rings])
@@ -213,8 +214,8 @@ def _feature(geometry: dict[str, Any] | None, layer: str, fid: str, **props: Any
 
 def map_feature_collection(doc: Document) -> dict[str, Any]:
     """The FeatureCollection of the document's current map."""
-    check_georef_reach(doc)
     m = current_map(doc)
+    check_georef_reach(doc, m)
     frame = GeoFrame(doc.georef)
     kinds = {lm.id: lm.kind for lm in doc.landmarks}
     doors = {lm.id: door_properties(lm) for lm in doc.landmarks if lm.kind == "door"}
