@@ -4,6 +4,8 @@ wall, whose errors are partly shared, do not pull it as if each were independent
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 import pytest
 from adjust_floors import LOOP, walked_floor
@@ -103,3 +105,41 @@ def test_a_six_metre_concourse_is_drawn_six_metres_wide():
     optimize(doc, reg)
     (hallway,) = [h for h in doc.map.hallways if h.straight]
     assert hallway.width == pytest.approx(6.2, abs=0.3)
+
+
+def _arched(height: float, length: float) -> Callable[[np.ndarray], np.ndarray]:
+    """y += a parabola rising ``height`` at the middle of x in [0, ``length``]: a long
+    hallway whose walks drifted in heading, as the input bends one."""
+
+    def warp(p: np.ndarray) -> np.ndarray:
+        p = np.asarray(p, dtype=float).reshape(-1, 2)
+        t = p[:, 0] / length
+        return p + np.column_stack([np.zeros(len(p)), 4.0 * height * t * (1.0 - t)])
+
+    return warp
+
+
+def test_a_bent_hallways_width_is_voted_from_its_walks_not_from_a_straight_line():
+    """A 150 m corridor the input arched 2 m, with its left wall's landmarks in the
+    middle third and its right wall's in the outer thirds (grid seed 2's S5, arched 5 m:
+    its walls were voted 6.1 m apart, the truth 2.5 m): measured from one straight axis
+    its walls are too far apart; from its walks, 2.5 m. The solve straightens it, and
+    its landmarks land on both walls of a 2.5 m corridor (the floor as a whole may
+    shift: the gauge keeps the arch's mean place)."""
+    length = 150.0
+    data = walked_floor([((0, 0), (length, 0))], _arched(2.0, length), spacing=5.0)
+    truth = {t["id"]: t for t in data["truth"]["landmarks"]}
+    data["landmarks"] = [
+        lm
+        for lm in data["landmarks"]
+        if (length / 3 < truth[lm["id"]]["x"] < 2 * length / 3) == lm["id"].endswith("b")
+    ]
+    doc = parse_document(data)
+    reg = Registry()
+    reg.add(CollinearWalls, "test")
+    optimize(doc, reg)
+    (hallway,) = [h for h in doc.map.hallways if h.straight]
+    assert hallway.width == pytest.approx(2.5, abs=0.15)
+    err = np.array([(e.x - truth[e.id]["x"], e.y - truth[e.id]["y"]) for e in doc.map.landmarks])
+    shape = np.hypot(*(err - err.mean(axis=0)).T)
+    assert len(err) == 29 and np.percentile(shape, 90) < 0.25
