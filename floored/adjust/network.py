@@ -149,6 +149,12 @@ def walked_bend(seg: Segment, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.interp(at, st, off), np.arctan(np.interp(at, st, slope))
 
 
+def walked_bow_m(seg: Segment) -> float:
+    """How far across its axis ``seg``'s own walks bow over its length (the spread of
+    its ``walked`` medians, metres): what :func:`walked_bend` takes out."""
+    return float(np.ptp(seg.walked[:, 1])) if len(seg.walked) >= 2 else 0.0
+
+
 @dataclass
 class Junction:
     """Where two segments meet: their centrelines' crossing in the input frame."""

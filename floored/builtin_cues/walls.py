@@ -31,6 +31,7 @@ from floored.cues.toolkit import (
     hallway_evidence,
     network_of,
     through_pairs,
+    walked_bow_m,
 )
 from floored.model import Document
 
@@ -41,6 +42,9 @@ SHORT_HALLWAY_M = 10.0
 """A segment shorter than this is less sure to be a hallway (a wide turn, a lobby)."""
 SHORT_HALLWAY_FACTOR = 0.6
 """... and its confidence is scaled by this."""
+BOW_SAID_M = 1.0
+"""A hallway's proposal says how far its walks bow across when it is this much or more
+(they are measured from as they bow, and the solve straightens them)."""
 THROUGH_CONFIDENCE = 0.6
 """How sure two hallways that continue one another are one corridor, at best (as sure
 as a hallway seen in traces alone): when one's line crosses the other's, so that a
@@ -128,6 +132,7 @@ class CollinearWalls(Cue):
     def _hallway(self, e: HallwayEvidence) -> Proposal:
         s = e.segment
         landmarks = sorted({lid for w in e.walls for lid in w.landmarks})
+        bow = walked_bow_m(s) if not s.bundles else 0.0
         return self.propose(
             "hallway",
             (s.id,),
@@ -135,6 +140,11 @@ class CollinearWalls(Cue):
                 f"Hallway {s.id} is straight: {s.length:.1f} m walked at "
                 f"{np.degrees(s.phi):.1f} deg, {e.width:.1f} m wide from {e.source}"
                 + (f" ({', '.join(landmarks)})" if landmarks else "")
+                + (
+                    f"; its walks bow {bow:.1f} m across, and are straightened"
+                    if bow >= BOW_SAID_M
+                    else ""
+                )
             ),
             hallway_confidence(e),
             HallwayStraight(PENDING, s.id, float(e.width), float(e.width_sd)),
@@ -146,6 +156,7 @@ class CollinearWalls(Cue):
                 "source": e.source,
                 "landmarks": landmarks,
                 "trace_points": len(s.points),
+                "walks_bow_m": bow,
             },
         )
 

@@ -13,7 +13,8 @@ from adjust_floors import LOOP, walked_floor
 from floored.adjust.assign import FLOOR_WIDTH_SD_M, shrunk_width, width_sd
 from floored.adjust.solver import SIGMA, wall_landmark_sd
 from floored.builtin_cues.corners import RightAngleCorners
-from floored.builtin_cues.walls import CollinearWalls
+from floored.builtin_cues.walls import CollinearWalls, WallOptions
+from floored.cues import Feedback
 from floored.io.native import parse_document
 from floored.pipeline import optimize
 from floored.registry import Registry
@@ -135,6 +136,11 @@ def test_a_bent_hallways_width_is_voted_from_its_walks_not_from_a_straight_line(
         if (length / 3 < truth[lm["id"]]["x"] < 2 * length / 3) == lm["id"].endswith("b")
     ]
     doc = parse_document(data)
+    (said,) = [
+        p for p in CollinearWalls().run(doc, WallOptions(), Feedback()) if p.kind == "hallway"
+    ]
+    assert said.evidence["walks_bow_m"] == pytest.approx(2.0, abs=0.3)
+    assert f"its walks bow {said.evidence['walks_bow_m']:.1f} m across, and are" in said.message
     reg = Registry()
     reg.add(CollinearWalls, "test")
     optimize(doc, reg)
@@ -143,3 +149,12 @@ def test_a_bent_hallways_width_is_voted_from_its_walks_not_from_a_straight_line(
     err = np.array([(e.x - truth[e.id]["x"], e.y - truth[e.id]["y"]) for e in doc.map.landmarks])
     shape = np.hypot(*(err - err.mean(axis=0)).T)
     assert len(err) == 29 and np.percentile(shape, 90) < 0.25
+
+
+def test_a_straight_walked_hallway_says_nothing_of_a_bow():
+    doc = parse_document(walked_floor([((0, 0), (150.0, 0))], spacing=5.0))
+    (said,) = [
+        p for p in CollinearWalls().run(doc, WallOptions(), Feedback()) if p.kind == "hallway"
+    ]
+    assert said.evidence["walks_bow_m"] < 0.3
+    assert "bow" not in said.message
