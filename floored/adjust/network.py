@@ -119,8 +119,9 @@ class Segment(Strip):
     runs: list[tuple[int, int, int]] = field(default_factory=list)
     """The walk runs it is made of: (trace index, first point, last point)."""
     walked: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
-    """Where its own walks run across its axis: (station, median offset) every node
-    spacing, (k, 2) (:func:`walked_bend`)."""
+    """Where its own walks run across its axis where they bow at least the floor's
+    typical hallway width: (station, median offset) every node spacing, (k, 2)
+    (:func:`walked_bend`); empty when they bow less."""
 
     @classmethod
     def of(
@@ -151,7 +152,8 @@ def walked_bend(seg: Segment, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 def walked_bow_m(seg: Segment) -> float:
     """How far across its axis ``seg``'s own walks bow over its length (the spread of
-    its ``walked`` medians, metres): what :func:`walked_bend` takes out."""
+    its ``walked`` medians, metres; 0 when they bow less than a hallway is wide): what
+    :func:`walked_bend` takes out."""
     return float(np.ptp(seg.walked[:, 1])) if len(seg.walked) >= 2 else 0.0
 
 
@@ -733,7 +735,12 @@ def _with_nodes(
         kept = stations[free]
         off = _near_medians(st_pts, off_pts, kept, NEAR_NODE * spacing, 0.0)
         walked = _near_medians(st_pts, off_pts, stations, spacing, np.nan)
-        s.walked = np.column_stack([stations, walked])[np.isfinite(walked)]
+        walked = np.column_stack([stations, walked])[np.isfinite(walked)]
+        # Walks that bow less than a hallway is wide may be people walking in a straight
+        # one (and measuring from their wiggles only adds noise): only a larger bow is
+        # the input's bend.
+        bowed = len(walked) >= 2 and float(np.ptp(walked[:, 1])) >= width
+        s.walked = walked if bowed else np.zeros((0, 2))
         entries += [(float(st), len(nodes) + n) for n, st in enumerate(kept.tolist())]
         nodes.extend(_node_points(s, kept, off))
         entries.sort()

@@ -42,9 +42,6 @@ SHORT_HALLWAY_M = 10.0
 """A segment shorter than this is less sure to be a hallway (a wide turn, a lobby)."""
 SHORT_HALLWAY_FACTOR = 0.6
 """... and its confidence is scaled by this."""
-BOW_SAID_M = 1.0
-"""A hallway's proposal says how far its walks bow across when it is this much or more
-(they are measured from as they bow, and the solve straightens them)."""
 THROUGH_CONFIDENCE = 0.6
 """How sure two hallways that continue one another are one corridor, at best (as sure
 as a hallway seen in traces alone): when one's line crosses the other's, so that a
@@ -142,7 +139,7 @@ class CollinearWalls(Cue):
                 + (f" ({', '.join(landmarks)})" if landmarks else "")
                 + (
                     f"; its walks bow {bow:.1f} m across, and are straightened"
-                    if bow >= BOW_SAID_M
+                    if bow > 0
                     else ""
                 )
             ),

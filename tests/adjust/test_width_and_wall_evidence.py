@@ -121,14 +121,17 @@ def _arched(height: float, length: float) -> Callable[[np.ndarray], np.ndarray]:
 
 
 def test_a_bent_hallways_width_is_voted_from_its_walks_not_from_a_straight_line():
-    """A 150 m corridor the input arched 2 m, with its left wall's landmarks in the
-    middle third and its right wall's in the outer thirds (grid seed 2's S5, arched 5 m:
-    its walls were voted 6.1 m apart, the truth 2.5 m): measured from one straight axis
-    its walls are too far apart; from its walks, 2.5 m. The solve straightens it, and
-    its landmarks land on both walls of a 2.5 m corridor (the floor as a whole may
-    shift: the gauge keeps the arch's mean place)."""
+    """A 150 m corridor the input arched 4 m, walked both ways, with its left wall's
+    landmarks in the middle third and its right wall's in the outer thirds (grid seed
+    2's S5 arched 5 m: its walls were voted 6.1 m apart, the truth 2.5 m): measured
+    from one straight axis its walls are too far apart; from its walks, 2.5 m. The solve
+    straightens it, and its landmarks land on both walls of a 2.5 m corridor (the floor
+    as a whole may shift: the gauge keeps the arch's mean place)."""
     length = 150.0
-    data = walked_floor([((0, 0), (length, 0))], _arched(2.0, length), spacing=5.0)
+    data = walked_floor([((0, 0), (length, 0))], _arched(4.0, length), spacing=5.0)
+    back = walked_floor([((0, 0), (length, 0))], _arched(4.0, length), landmarks=False, seed=1)
+    back["traces"][0]["points"] = back["traces"][0]["points"][::-1]
+    data["traces"].append({**back["traces"][0], "id": "back"})
     truth = {t["id"]: t for t in data["truth"]["landmarks"]}
     data["landmarks"] = [
         lm
@@ -139,7 +142,8 @@ def test_a_bent_hallways_width_is_voted_from_its_walks_not_from_a_straight_line(
     (said,) = [
         p for p in CollinearWalls().run(doc, WallOptions(), Feedback()) if p.kind == "hallway"
     ]
-    assert said.evidence["walks_bow_m"] == pytest.approx(2.0, abs=0.3)
+    assert said.evidence["walks_bow_m"] == pytest.approx(4.0, abs=0.4)
+    assert said.evidence["width_m"] == pytest.approx(2.5, abs=0.15)  # 3.3 from one axis
     assert f"its walks bow {said.evidence['walks_bow_m']:.1f} m across, and are" in said.message
     reg = Registry()
     reg.add(CollinearWalls, "test")
@@ -156,5 +160,5 @@ def test_a_straight_walked_hallway_says_nothing_of_a_bow():
     (said,) = [
         p for p in CollinearWalls().run(doc, WallOptions(), Feedback()) if p.kind == "hallway"
     ]
-    assert said.evidence["walks_bow_m"] < 0.3
+    assert said.evidence["walks_bow_m"] == 0.0
     assert "bow" not in said.message
