@@ -26,7 +26,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 import shapely
 
-from floored.adjust.network import HallwayNetwork, Segment, walked_bend
+from floored.adjust.network import HallwayNetwork, Segment
 from floored.mapping.uncorrected import room_walks
 from floored.model import Document
 from floored.structure.clustering import cluster_offsets, cluster_orientations
@@ -181,15 +181,11 @@ def band_frame(seg: Segment, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     turned from the segment's axis (radians, counter-clockwise positive): a landmark
     seen from a band that the input turned is turned with it, and the solve turns the
     band onto the hallway's axis (the mean of its walks when they fan out,
-    ``_walked_axis``; its own walks then are turned too). Without bundles: the offsets
-    from its own walks as the input bent them, and their local turn
-    (:func:`floored.adjust.network.walked_bend`)."""
+    ``_walked_axis``; its own walks then are turned too). Without bundles: the plain
+    offsets and no turn."""
     xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
-    if not len(xy):
-        return seg.offset(xy), np.zeros(0)
-    if not seg.bundles:
-        bend, turn = walked_bend(seg, xy)
-        return seg.offset(xy) - bend, turn
+    if not seg.bundles or not len(xy):
+        return seg.offset(xy), np.zeros(len(xy))
     best, which, _ = _nearest_bands(seg, xy)
     bands = _bands(seg)
     coef, lo, hi = bands[0]
@@ -312,7 +308,7 @@ def _samples(doc: Document, ids: list[str], seg: Segment | None = None) -> tuple
     xs, ys, ps, ws = [], [], [], []
     shift = np.zeros((len(ids), 2))
     turn = np.zeros(len(ids))
-    if seg is not None and ids:
+    if seg is not None and seg.bundles and ids:
         best = np.array([doc.landmark(lid).samples.best()[:2] for lid in ids])
         offs, turn = band_frame(seg, best)
         shift = (offs - seg.offset(best))[:, None] * normal(seg.phi)[None, :]

@@ -118,10 +118,6 @@ class Segment(Strip):
     """Each bundle's own chain of deformation nodes, in the order of their station."""
     runs: list[tuple[int, int, int]] = field(default_factory=list)
     """The walk runs it is made of: (trace index, first point, last point)."""
-    walked: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
-    """Where its own walks run across its axis where they bow at least the floor's
-    typical hallway width: (station, median offset) every node spacing, (k, 2)
-    (:func:`walked_bend`); empty when they bow less."""
 
     @classmethod
     def of(
@@ -130,31 +126,6 @@ class Segment(Strip):
         """The segment fitted to its trace points (:meth:`Strip.fit`)."""
         fit = Strip.fit(points)
         return cls(fit.phi, fit.centre, fit.s0, fit.s1, id=segment_id, points=points, runs=runs)
-
-
-def walked_bend(seg: Segment, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """How far across its axis ``seg``'s own walks run at the stations of points
-    ``xy`` (interpolated between its ``walked`` medians, the end ones beyond), and the
-    walks' local turn from the axis there (radians, counter-clockwise positive).
-
-    A hallway the input bent (a heading drift along its walks: grid seed 2's S5 arches
-    5 m over 158 m) is straightened by the solve, which moves its walks' nodes onto one
-    line; its landmarks move with them. Measured from the straight axis instead, a
-    bent hallway's two walls were voted 6.1 m apart where the truth is 2.5 m."""
-    xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
-    if len(seg.walked) < 2:
-        return np.zeros(len(xy)), np.zeros(len(xy))
-    st, off = seg.walked[:, 0], seg.walked[:, 1]
-    at = seg.station(xy)
-    slope = np.gradient(off, st)
-    return np.interp(at, st, off), np.arctan(np.interp(at, st, slope))
-
-
-def walked_bow_m(seg: Segment) -> float:
-    """How far across its axis ``seg``'s own walks bow over its length (the spread of
-    its ``walked`` medians, metres; 0 when they bow less than a hallway is wide): what
-    :func:`walked_bend` takes out."""
-    return float(np.ptp(seg.walked[:, 1])) if len(seg.walked) >= 2 else 0.0
 
 
 @dataclass
@@ -734,13 +705,6 @@ def _with_nodes(
                 free &= ~(np.abs(stations - f[side]) < NEAR_NODE * spacing)
         kept = stations[free]
         off = _near_medians(st_pts, off_pts, kept, NEAR_NODE * spacing, 0.0)
-        walked = _near_medians(st_pts, off_pts, stations, spacing, np.nan)
-        walked = np.column_stack([stations, walked])[np.isfinite(walked)]
-        # Walks that bow less than a hallway is wide may be people walking in a straight
-        # one (and measuring from their wiggles only adds noise): only a larger bow is
-        # the input's bend.
-        bowed = len(walked) >= 2 and float(np.ptp(walked[:, 1])) >= width
-        s.walked = walked if bowed else np.zeros((0, 2))
         entries += [(float(st), len(nodes) + n) for n, st in enumerate(kept.tolist())]
         nodes.extend(_node_points(s, kept, off))
         entries.sort()

@@ -37,7 +37,7 @@ from scipy.optimize import OptimizeResult, least_squares
 
 from floored.adjust.constraints import Angle, Constraint, HallwayStraight, Through, WallLine
 from floored.adjust.deformation import Binding, bind_along, bind_nearest, stack, warp_points
-from floored.adjust.network import HallwayNetwork, walked_bend
+from floored.adjust.network import HallwayNetwork
 from floored.adjust.uncertainty import covariance_blocks
 from floored.structure.lines import angle_diff_pi
 
@@ -269,23 +269,12 @@ def solve(
 
     evidence = dict(landmarks)
     for w in walls:  # the vote moves each landmark across onto its wall's line
-        ids = [lid for lid in w.landmarks if lid in evidence]
-        if not ids:
-            continue
         u = np.array([np.cos(w.phi), np.sin(w.phi)])
         n = np.array([-u[1], u[0]])
-        p = np.array([evidence[lid].xy for lid in ids])
-        target = np.full(len(ids), w.d)
-        seg = segs.get(w.segment) if w.segment is not None else None
-        if seg is not None and not seg.bundles:
-            # The wall runs along the hallway's walks as the input bent them, where the
-            # vote measured it (:func:`floored.adjust.network.walked_bend`).
-            bend, _ = walked_bend(seg, p)
-            seg_n = np.array([-np.sin(seg.phi), np.cos(seg.phi)])
-            target = target + bend * float(np.sign(n @ seg_n) or 1.0)
-        moved = p - (p @ n - target)[:, None] * n[None, :]
-        for k, lid in enumerate(ids):
-            evidence[lid] = LandmarkEvidence(moved[k], w.phi)
+        for lid in w.landmarks:
+            if lid in evidence:
+                p = evidence[lid].xy
+                evidence[lid] = LandmarkEvidence(p - (p @ n - w.d) * n, w.phi)
     bindings, wall_of = landmark_bindings(net, evidence, walls)
 
     g = net.nodes

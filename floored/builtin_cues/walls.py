@@ -31,7 +31,6 @@ from floored.cues.toolkit import (
     hallway_evidence,
     network_of,
     through_pairs,
-    walked_bow_m,
 )
 from floored.model import Document
 
@@ -129,7 +128,6 @@ class CollinearWalls(Cue):
     def _hallway(self, e: HallwayEvidence) -> Proposal:
         s = e.segment
         landmarks = sorted({lid for w in e.walls for lid in w.landmarks})
-        bow = walked_bow_m(s) if not s.bundles else 0.0
         return self.propose(
             "hallway",
             (s.id,),
@@ -137,11 +135,6 @@ class CollinearWalls(Cue):
                 f"Hallway {s.id} is straight: {s.length:.1f} m walked at "
                 f"{np.degrees(s.phi):.1f} deg, {e.width:.1f} m wide from {e.source}"
                 + (f" ({', '.join(landmarks)})" if landmarks else "")
-                + (
-                    f"; its walks bow {bow:.1f} m across, and are straightened"
-                    if bow > 0
-                    else ""
-                )
             ),
             hallway_confidence(e),
             HallwayStraight(PENDING, s.id, float(e.width), float(e.width_sd)),
@@ -153,7 +146,6 @@ class CollinearWalls(Cue):
                 "source": e.source,
                 "landmarks": landmarks,
                 "trace_points": len(s.points),
-                "walks_bow_m": bow,
             },
         )
 

@@ -16,8 +16,7 @@ What is here:
   :func:`accepted_keys_of`;
 - hallway and wall look-ups: :func:`hallway`, :func:`hallway_length`,
   :func:`assign_landmarks`, :func:`hallway_evidence`, :func:`free_walls`,
-  :func:`best_position`, :func:`through_pairs` (segments that continue one another),
-  :func:`walked_bow_m` (how far a segment's walks bow across it);
+  :func:`best_position`, :func:`through_pairs` (segments that continue one another);
 - lengths, angles and transforms: :class:`Line`, :class:`Strip` (a straight strip: an
   axis with an extent along it, as hallway segments and walls are), :func:`angle_between_deg`,
   :func:`angle_diff_pi`, :func:`direction`, :func:`rotate`;
@@ -68,7 +67,6 @@ if TYPE_CHECKING:  # the lazy names below, for type checkers and editors
         Junction,
         NetworkParams,  # noqa: F401
         Segment,
-        walked_bow_m,  # noqa: F401
     )
     from floored.adjust.through import ThroughPair, through_pairs  # noqa: F401
     from floored.cues.api import Cue, Proposal
@@ -99,7 +97,6 @@ _LAZY = {
     "Junction": "floored.adjust.network",
     "NetworkParams": "floored.adjust.network",
     "Segment": "floored.adjust.network",
-    "walked_bow_m": "floored.adjust.network",
     "ThroughPair": "floored.adjust.through",
     "through_pairs": "floored.adjust.through",
     "HallwayEvidence": "floored.adjust.assign",

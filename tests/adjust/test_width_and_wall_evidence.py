@@ -4,8 +4,6 @@ wall, whose errors are partly shared, do not pull it as if each were independent
 
 from __future__ import annotations
 
-from collections.abc import Callable
-
 import numpy as np
 import pytest
 from adjust_floors import LOOP, walked_floor
@@ -13,8 +11,7 @@ from adjust_floors import LOOP, walked_floor
 from floored.adjust.assign import FLOOR_WIDTH_SD_M, shrunk_width, width_sd
 from floored.adjust.solver import SIGMA, wall_landmark_sd
 from floored.builtin_cues.corners import RightAngleCorners
-from floored.builtin_cues.walls import CollinearWalls, WallOptions
-from floored.cues import Feedback
+from floored.builtin_cues.walls import CollinearWalls
 from floored.io.native import parse_document
 from floored.pipeline import optimize
 from floored.registry import Registry
@@ -106,59 +103,3 @@ def test_a_six_metre_concourse_is_drawn_six_metres_wide():
     optimize(doc, reg)
     (hallway,) = [h for h in doc.map.hallways if h.straight]
     assert hallway.width == pytest.approx(6.2, abs=0.3)
-
-
-def _arched(height: float, length: float) -> Callable[[np.ndarray], np.ndarray]:
-    """y += a parabola rising ``height`` at the middle of x in [0, ``length``]: a long
-    hallway whose walks drifted in heading, as the input bends one."""
-
-    def warp(p: np.ndarray) -> np.ndarray:
-        p = np.asarray(p, dtype=float).reshape(-1, 2)
-        t = p[:, 0] / length
-        return p + np.column_stack([np.zeros(len(p)), 4.0 * height * t * (1.0 - t)])
-
-    return warp
-
-
-def test_a_bent_hallways_width_is_voted_from_its_walks_not_from_a_straight_line():
-    """A 150 m corridor the input arched 4 m, walked both ways, with its left wall's
-    landmarks in the middle third and its right wall's in the outer thirds (grid seed
-    2's S5 arched 5 m: its walls were voted 6.1 m apart, the truth 2.5 m): measured
-    from one straight axis its walls are too far apart; from its walks, 2.5 m. The solve
-    straightens it, and its landmarks land on both walls of a 2.5 m corridor (the floor
-    as a whole may shift: the gauge keeps the arch's mean place)."""
-    length = 150.0
-    data = walked_floor([((0, 0), (length, 0))], _arched(4.0, length), spacing=5.0)
-    back = walked_floor([((0, 0), (length, 0))], _arched(4.0, length), landmarks=False, seed=1)
-    back["traces"][0]["points"] = back["traces"][0]["points"][::-1]
-    data["traces"].append({**back["traces"][0], "id": "back"})
-    truth = {t["id"]: t for t in data["truth"]["landmarks"]}
-    data["landmarks"] = [
-        lm
-        for lm in data["landmarks"]
-        if (length / 3 < truth[lm["id"]]["x"] < 2 * length / 3) == lm["id"].endswith("b")
-    ]
-    doc = parse_document(data)
-    (said,) = [
-        p for p in CollinearWalls().run(doc, WallOptions(), Feedback()) if p.kind == "hallway"
-    ]
-    assert said.evidence["walks_bow_m"] == pytest.approx(4.0, abs=0.4)
-    assert said.evidence["width_m"] == pytest.approx(2.5, abs=0.15)  # 3.3 from one axis
-    assert f"its walks bow {said.evidence['walks_bow_m']:.1f} m across, and are" in said.message
-    reg = Registry()
-    reg.add(CollinearWalls, "test")
-    optimize(doc, reg)
-    (hallway,) = [h for h in doc.map.hallways if h.straight]
-    assert hallway.width == pytest.approx(2.5, abs=0.15)
-    err = np.array([(e.x - truth[e.id]["x"], e.y - truth[e.id]["y"]) for e in doc.map.landmarks])
-    shape = np.hypot(*(err - err.mean(axis=0)).T)
-    assert len(err) == 29 and np.percentile(shape, 90) < 0.25
-
-
-def test_a_straight_walked_hallway_says_nothing_of_a_bow():
-    doc = parse_document(walked_floor([((0, 0), (150.0, 0))], spacing=5.0))
-    (said,) = [
-        p for p in CollinearWalls().run(doc, WallOptions(), Feedback()) if p.kind == "hallway"
-    ]
-    assert said.evidence["walks_bow_m"] == 0.0
-    assert "bow" not in said.message
