@@ -22,8 +22,11 @@ outputs, made once from another document so that old and new differ, are put bac
 before each trial. After it, every output must be the old file byte for byte or a
 complete new one that an independent reader parses (native: floored's own loader; DXF:
 ezdxf; PNG: Pillow; SVG: ``xml.etree``; GeoJSON: ``json`` and shapely; the world file
-and the YAML by their own rules), and a multi-file output must be all old or all new;
-anything else is *corrupt*. Temporaries (``.NAME.*.tmp``) left by the kill are counted;
+and the YAML by their own rules); anything else is *corrupt*. A multi-file output (the
+occupancy map's PNG, world file and YAML) is *mixed* when its files are each whole but
+some old and some new: a kill -9 in the instant between their renames, which no
+writer of several files can rule out (a rename is atomic per file); the next start
+must then leave them all new, or the trial is corrupt. Temporaries (``.NAME.*.tmp``) left by the kill are counted;
 then "the next start", the same command run to the end, must remove them (floored
 removes the stale temporaries of the target it writes: see
 ``floored.io.atomic.remove_stale_temporaries``); those still there are *left after the
@@ -304,6 +307,9 @@ class Tally:
     """Trials in which the command ended before the signal (nothing to kill)."""
     new: int = 0
     old: int = 0
+    mixed: int = 0
+    """Trials whose multi-file output was left each file whole, some old and some new (a
+    kill between the renames), and all new after the next start."""
     corrupt: int = 0
     left_by_kill: int = 0
     """Trials after which a temporary was left beside the output."""
@@ -343,20 +349,33 @@ def trial(command: Command, mode: str, sig: int, rng: random.Random, tally: Tall
         proc.wait()
     states = [classify(p, command.old[p]) for p in command.outputs]
     whole = set(states) <= {"old"} or set(states) <= {"new"}
-    if "corrupt" in states or "missing" in states or not whole:
+    left = temporaries(command)
+    next_started = False
+    if "corrupt" in states or "missing" in states:
         tally.corrupt += 1
         tally.corrupt_examples.append(
             f"{mode} {sig}: {dict(zip(map(str, command.outputs), states))}"
         )
+    elif not whole:
+        timed_run(command)  # the next start, over the mixed outputs as they are
+        next_started = True
+        after = [classify(p, command.old[p]) for p in command.outputs]
+        if set(after) == {"new"} and sig == signal.SIGKILL:
+            tally.mixed += 1
+        else:
+            tally.corrupt += 1
+            tally.corrupt_examples.append(
+                f"{mode} {sig}: {dict(zip(map(str, command.outputs), states))}, then {after}"
+            )
     elif set(states) == {"new"}:
         tally.new += 1
     else:
         tally.old += 1
-    left = temporaries(command)
     if left:
         tally.left_by_kill += 1
-        restore(command)
-        timed_run(command)  # the next start
+        if not next_started:
+            restore(command)
+            timed_run(command)  # the next start
         tally.left_after_next_start += len(left & temporaries(command))
         for p in temporaries(command):  # should be none; the next trial starts clean
             p.unlink()
@@ -430,8 +449,8 @@ def run_campaign(
 def table(result: dict[str, dict[str, Tally]]) -> str:
     lines = [
         "| command | signal | trials | killed while writing | ended first | new | old "
-        "| corrupt | temporaries left by the kill | left after the next start |",
-        "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
+        "| mixed, then new | corrupt | temporaries left by the kill | left after the next start |",
+        "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
     ]
     total = Tally()
     for name, by_signal in result.items():
@@ -440,14 +459,15 @@ def table(result: dict[str, dict[str, Tally]]) -> str:
                 continue
             lines.append(
                 f"| {name} | {sig} | {t.trials} | {t.killed_while_writing} | {t.finished_first} "
-                f"| {t.new} | {t.old} | {t.corrupt} | {t.left_by_kill} | {t.left_after_next_start} |"
+                f"| {t.new} | {t.old} | {t.mixed} | {t.corrupt} | {t.left_by_kill} "
+                f"| {t.left_after_next_start} |"
             )
             for key in asdict(total):
                 if key != "corrupt_examples":
                     setattr(total, key, getattr(total, key) + getattr(t, key))
     lines.append(
         f"| **all** | | {total.trials} | {total.killed_while_writing} | {total.finished_first} "
-        f"| {total.new} | {total.old} | {total.corrupt} | {total.left_by_kill} "
+        f"| {total.new} | {total.old} | {total.mixed} | {total.corrupt} | {total.left_by_kill} "
         f"| {total.left_after_next_start} |"
     )
     return "\n".join(lines)

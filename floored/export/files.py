@@ -29,9 +29,11 @@ def write_all(files: dict[Path, bytes]) -> list[Path]:
 
     Under kill -9 the files are each whole (old or new), and all old until the first
     rename; a kill in the microseconds between the renames can leave some new and some
-    old, which the next export of the same target replaces (the links kept aside are
-    then removed as stale temporaries). Under SIGTERM the renames already done are
-    rolled back, as on any error.
+    old (a rename is atomic per file: ``bench/kill_campaign.py`` counts it as *mixed,
+    then new*, and met it once in 10 kills of ``make test``), which the next export of
+    the same target replaces (the links kept aside are then removed as stale
+    temporaries). Under SIGTERM the renames are all done first (the signal is held
+    back during them) and then all rolled back, as on any error.
     """
     if len(files) == 1:
         path, data = next(iter(files.items()))
@@ -55,20 +57,27 @@ def write_all(files: dict[Path, bytes]) -> list[Path]:
                 link = _link_aside(path) if path.exists() else None
                 if link is not None:
                     kept[path] = link
-        for path in files:
-            current = path
-            os.replace(staged[path], path)
-            del staged[path]
-            done.append(path)
+        # SIGTERM waits until every file is renamed and recorded, so its roll-back sees
+        # them all (one that came between a rename and its record left that file new
+        # and the others old: 1 of 30 SIGTERM kills of the occupancy map).
+        with sigterm_held():
+            for path in files:
+                current = path
+                os.replace(staged[path], path)
+                del staged[path]
+                done.append(path)
     except OSError as exc:
-        _roll_back(done, kept)
+        with sigterm_held():
+            _roll_back(done, kept)
         raise InputError(f"cannot write: {exc.strerror or exc}", file=str(current)) from None
     except BaseException:
-        _roll_back(done, kept)
+        with sigterm_held():
+            _roll_back(done, kept)
         raise
     finally:
-        for tmp in [*staged.values(), *kept.values()]:
-            discard_temporary(tmp)
+        with sigterm_held():  # a SIGTERM in this loop left the old files' links behind
+            for tmp in [*staged.values(), *kept.values()]:
+                discard_temporary(tmp)
     for folder in {p.parent for p in files}:
         fsync_folder(folder if str(folder) else Path("."))
     return list(files)
