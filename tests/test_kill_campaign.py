@@ -54,8 +54,8 @@ def test_kills_during_exports_leave_no_corrupt_file_and_no_temporary(campaign):
     assert sum(t.trials for t in tallies) == 10
     assert sum(t.corrupt for t in tallies) == 0, [t.corrupt_examples for t in tallies]
     assert sum(t.left_after_next_start for t in tallies) == 0
-    # SIGTERM removes the temporary itself: nothing is left for the next start. (The
-    # occupancy map's three-file write can leave the old files' links kept aside for a
-    # roll-back, 5 of 66 SIGTERM kills while writing in session 12; the next start
-    # removes them, as asserted above.)
+    # SIGTERM removes the temporary itself: nothing is left for the next start (the
+    # occupancy map's write left the old files' links kept aside for its roll-back in 5
+    # of 66 SIGTERM kills before SIGTERM was held back in Python too, session 12).
     assert result["export geojson"]["SIGTERM"].left_by_kill == 0
+    assert result["export png occupancy"]["SIGTERM"].left_by_kill == 0

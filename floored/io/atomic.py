@@ -77,19 +77,50 @@ def new_temporary(target: Path) -> tuple[int, str]:
     return fd, tmp_name
 
 
+_HELD = [0]
+"""How deep the main thread is in :func:`sigterm_held` blocks."""
+_PENDING: list[int] = []
+"""A SIGTERM that :func:`sigterm_cleanup`'s handler held back, handled when the
+outermost held block ends."""
+
+
 @contextlib.contextmanager
 def sigterm_held() -> Iterator[None]:
-    """Block SIGTERM for this thread inside the block; a SIGTERM sent meanwhile is
-    delivered (and handled) when it ends."""
+    """Hold SIGTERM back inside the block; a SIGTERM sent meanwhile is handled when it
+    ends.
+
+    Both ways: the signal is blocked for this thread (for SIGTERM's default action),
+    and :func:`sigterm_cleanup`'s handler, which Python always runs in the main thread,
+    only records a SIGTERM that arrives inside the block. Blocking alone did not hold
+    it: a process-wide signal goes to any thread that does not block it (the numerical
+    libraries' worker threads), and Python then runs its handler in the main thread
+    anyway; a SIGTERM while an occupancy export cleaned up left the old files' links
+    kept aside for its roll-back (5 of 66 SIGTERM kills)."""
     try:
         previous = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGTERM})
     except (AttributeError, OSError, ValueError):  # no pthread_sigmask here
-        yield
-        return
+        previous = None
+    _HELD[0] += 1
     try:
         yield
     finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+        _HELD[0] -= 1
+        if previous is not None:
+            signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+        if not _HELD[0] and _PENDING:
+            signum = _PENDING.pop()
+            _PENDING.clear()
+            _terminate(signum)
+
+
+def _terminate(signum: int) -> None:
+    """What SIGTERM does inside :func:`sigterm_cleanup`: remove the temporaries being
+    written and exit with status 128 + the signal number (SystemExit, so that every
+    block unwinds as on any error)."""
+    for name in list(_LIVE):
+        with contextlib.suppress(OSError):
+            os.unlink(name)
+    raise SystemExit(128 + signum)
 
 
 def stage_file(target: Path, data: bytes) -> str:
@@ -193,10 +224,10 @@ def sigterm_cleanup() -> Iterator[None]:
     """
 
     def handler(signum: int, frame: object) -> None:
-        for name in list(_LIVE):
-            with contextlib.suppress(OSError):
-                os.unlink(name)
-        raise SystemExit(128 + signum)
+        if _HELD[0]:
+            _PENDING.append(signum)
+            return
+        _terminate(signum)
 
     try:
         previous = signal.signal(signal.SIGTERM, handler)
