@@ -9,6 +9,7 @@ import os
 import re
 import signal
 import tempfile
+import threading
 import time
 from collections.abc import Callable, Iterator
 from pathlib import Path
@@ -100,14 +101,18 @@ def sigterm_held() -> Iterator[None]:
         previous = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGTERM})
     except (AttributeError, OSError, ValueError):  # no pthread_sigmask here
         previous = None
-    _HELD[0] += 1
+    # Only the main thread's blocks count: the handler runs there, and a SIGTERM held
+    # for another thread's block (a threaded batch's writer) would be handled by raising
+    # SystemExit in that thread, which does not end the process.
+    main = threading.current_thread() is threading.main_thread()
+    _HELD[0] += main
     try:
         yield
     finally:
-        _HELD[0] -= 1
+        _HELD[0] -= main
         if previous is not None:
             signal.pthread_sigmask(signal.SIG_SETMASK, previous)
-        if not _HELD[0] and _PENDING:
+        if main and not _HELD[0] and _PENDING:
             signum = _PENDING.pop()
             _PENDING.clear()
             _terminate(signum)

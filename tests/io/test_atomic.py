@@ -103,6 +103,59 @@ def test_sigterm_during_a_write_removes_the_temporary(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out.geojson"]
 
 
+def _run(script: str) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-c", textwrap.dedent(script)],
+        capture_output=True,
+        text=True,
+        timeout=20,
+    )
+
+
+def test_a_held_block_holds_a_sigterm_that_another_thread_received():
+    """A process-wide SIGTERM may go to any thread that does not block it (numpy's
+    workers); Python still runs the handler in the main thread, so a held block there
+    must hold it too (it left an occupancy export's roll-back links behind)."""
+    done = _run(
+        """
+        import signal, threading, time
+        from floored.io.atomic import sigterm_cleanup, sigterm_held
+        worker = threading.Thread(target=time.sleep, args=(5,), daemon=True)
+        worker.start()
+        with sigterm_cleanup():
+            with sigterm_held():
+                signal.pthread_kill(worker.ident, signal.SIGTERM)
+                time.sleep(0.3)
+                print("held through", flush=True)
+            print("not reached", flush=True)
+        """
+    )
+    assert done.stdout.splitlines() == ["held through"]
+    assert done.returncode == 128 + signal.SIGTERM
+
+
+def test_another_threads_held_block_does_not_hold_the_main_threads_sigterm():
+    done = _run(
+        """
+        import os, signal, threading, time
+        from floored.io.atomic import sigterm_cleanup, sigterm_held
+        inside = threading.Event()
+        def hold():
+            with sigterm_held():
+                inside.set()
+                time.sleep(30)
+        with sigterm_cleanup():
+            threading.Thread(target=hold, daemon=True).start()
+            inside.wait()
+            os.kill(os.getpid(), signal.SIGTERM)
+            time.sleep(10)
+            print("not ended", flush=True)
+        """
+    )
+    assert done.stdout == ""
+    assert done.returncode == 128 + signal.SIGTERM
+
+
 def test_sigterm_cleanup_restores_the_previous_handler():
     from floored.io.atomic import sigterm_cleanup
 
