@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 from golden_floors import room_walk
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from shapely.geometry import Polygon
 
@@ -16,6 +16,7 @@ angles = st.floats(0, np.pi, exclude_max=True)
 
 
 @given(st.lists(angles, min_size=1, max_size=20), st.integers(-3, 3))
+@example([0.0, 0.0, 3.1415926535897927], 0)  # a mean a hair below 0 came out as pi
 def test_circular_mean_ignores_turns_by_pi(phis, k):
     a = circular_mean_pi(np.array(phis))
     b = circular_mean_pi(np.array(phis) + k * np.pi)
