@@ -1,27 +1,43 @@
-"""Where the solved floor sits: the shift that moves its landmarks least from the input.
+"""Where the solved floor sits: the shift that moves the walks' starts least from the
+input.
 
 The solve decides the floor's shape and orientation (the hallway-turn gauge keeps the
 median orientation of the walked hallways). Its place is then the shift that moves
-the landmarks least from where the input put them, with Huber weights (``HUBER_M``), so
-that the landmarks of a hallway the cues had to move far do not drag the floor; a door
-that its room put on the far wall of its hallway is not counted at all.
+every hallway walk's first point least from where the input put it, with Huber weights
+(``HUBER_M``). Dead reckoning is surest where a walk starts, at its fix (an entrance, a
+matched landmark, a Wi-Fi position), and drifts with every step after; the landmarks
+were seen from the walks' drifted middles, so a floor whose walks all drifted the same
+way has its landmarks off together, and placing the floor by them keeps that error.
+Measured over the simulated floors (session 13, the shift alone changed): the 30 bench
+floors' hallway F in the document's frame 64.8 -> 67.4%, landmark p90 2.85 -> 2.79 m
+(a single corridor whose four walks all drifted north: hallway F 0 -> 46%); 60 floors at
+300 particles 62.8 -> 64.4%, 2.65 -> 2.63 m, floors worse than their input 22 -> 18.
+The landmarks together with the starts (each set half the weight) gave less (66.1%,
+63.7%); the starts' first 5 or 15 m instead of their first point, or all walk points
+weighted down with distance walked, the same or less. With the entrances' fixes made
+poor (2 m, 3 degrees; 30 floors at 100 particles), the starts still placed the floors
+better than the landmarks (floors worse than their input 20 -> 17): a start's error is
+its own, where the landmarks share their walks' drift.
 
 Only a shift, not a turn. A rigid fit (turn and shift) was measured too: over the 30
-simulated floors it cut the mean landmark p90 from 3.05 to 2.97 m, but on a floor
-whose longest hallway alone is skewed it turned the whole floor 2.4 of the 3 degrees
-onto that hallway, which the gauge exists to prevent.
+simulated floors, by the landmarks, it cut the mean landmark p90 from 3.05 to 2.97 m,
+but on a floor whose longest hallway alone is skewed it turned the whole floor 2.4 of
+the 3 degrees onto that hallway, which the gauge exists to prevent. By the walks'
+starts (their place and their first 8 m's heading) it made 12 of the 30 floors worse
+than their input instead of 10.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from floored.adjust.assign import band_offsets
 from floored.adjust.network import HallwayNetwork
 from floored.adjust.solver import HallwayFit, Solution, WallFit
 
 HUBER_M = 1.0
-"""Landmark moves up to this count in full (least squares); beyond, as their distance."""
+"""Start moves up to this count in full (least squares); beyond, as their distance, so
+that a walk the input placed beside the others (matched to the map with an error)
+does not drag the floor."""
 ITERATIONS = 30
 
 
@@ -75,30 +91,18 @@ def moved(sol: Solution, net: HallwayNetwork, angle: float, shift: np.ndarray) -
     )
 
 
-def _across(sol: Solution, net: HallwayNetwork, lid: str, xy: np.ndarray) -> bool:
-    """Whether landmark ``lid``'s input place lies across its hallway's walked
-    centreline from the wall it is on: a door that its room put on the far wall
-    (:func:`floored.adjust.assign.assign_landmarks`). Its move across the hallway is
-    that correction, not a sign of where the floor sits, so it is not counted."""
-    wall = sol.walls.get(sol.wall_of.get(lid, ""))
-    if wall is None or wall.segment is None:
-        return False
-    return float(band_offsets(net.segment(wall.segment), xy[None])[0]) * wall.side <= 0
-
-
-def anchored(sol: Solution, net: HallwayNetwork, evidence: dict) -> Solution:
-    """``sol`` posed as a whole where its landmarks move least from ``evidence`` (each
-    landmark's input place, :func:`floored.adjust.plan.landmark_evidence`)."""
-    from floored.adjust.plan import solved_landmarks
-
-    ids = [
-        lid
-        for lid in sol.landmark_binding
-        if lid in evidence and not _across(sol, net, lid, evidence[lid].xy)
-    ]
-    if len(ids) < 2:
+def anchored(sol: Solution, net: HallwayNetwork, starts: tuple[np.ndarray, np.ndarray]) -> Solution:
+    """``sol`` posed as a whole where the walks' starts move least from the input
+    (``starts``: each hallway walk's first point in the input and in ``sol``'s plan,
+    :func:`floored.adjust.plan.walk_starts`; the network has nodes only where there are
+    hallway walks, so there is always one)."""
+    inp, plan = starts
+    if not len(inp):
         return sol
-    plan = {e.id: e for e in solved_landmarks(net, sol, ids)}
-    p = np.array([[plan[i].x, plan[i].y] for i in ids])
-    q = np.array([evidence[i].xy for i in ids])
-    return moved(sol, net, 0.0, robust_shift(p, q))
+    shift = robust_shift(plan, inp)
+    out = moved(sol, net, 0.0, shift)
+    known = sol.__dict__.get("_walks")
+    if known is not None:  # the floor's walks move with it; their shifts stay
+        warped, walks = known
+        out.__dict__["_walks"] = ({k: w + shift for k, w in warped.items()}, walks)
+    return out

@@ -144,6 +144,26 @@ def warped_walks(doc: Document, net: HallwayNetwork, sol: Solution) -> dict[int,
     return dict(zip(keys, np.split(moved, cuts), strict=True))
 
 
+def walk_starts(doc: Document, net: HallwayNetwork, sol: Solution) -> tuple[np.ndarray, np.ndarray]:
+    """Every hallway walk's first point in the input and in the plan of ``sol``: warped,
+    then moved onto its hallway as :func:`walk_shifts` moves it (both move with the
+    floor as a whole, so the shift of :func:`floored.adjust.anchor.anchored` leaves
+    their difference as it is). The warped walks and shifts are remembered on ``sol``
+    for :func:`_solved_parts` of the anchored solution, which moves them with it."""
+    warped = warped_walks(doc, net, sol)
+    walks = walk_shifts(doc, net, sol, warped)
+    sol.__dict__["_walks"] = (warped, walks)
+    keys = sorted(warped)
+    if not keys:
+        return np.zeros((0, 2)), np.zeros((0, 2))
+    inp = np.array([doc.traces[k].points[0] for k in keys], dtype=np.float64)
+    out = np.array(
+        [shifted(warped[k][:1], walks.get(doc.traces[k].id))[0] for k in keys],
+        dtype=np.float64,
+    )
+    return inp, out
+
+
 def released_runs(doc: Document, net: HallwayNetwork) -> list[dict]:
     """The walk runs warped along their segment instead of with a node the segment no
     longer holds (``HallwayNetwork.released``), in the plan's adjustment record, so
@@ -876,8 +896,12 @@ def _solved_parts(
     cached = sol.__dict__.get("_solved_parts")
     if cached is None:
         landmarks = _landmarks(doc, net, sol)
-        warped = warped_walks(doc, net, sol)  # once: the shifts and the walked rest use them
-        walks = walk_shifts(doc, net, sol, warped)
+        known = sol.__dict__.get("_walks")  # from the walk starts that placed the floor
+        if known is not None:
+            warped, walks = known
+        else:
+            warped = warped_walks(doc, net, sol)  # once: the shifts and the walked rest use them
+            walks = walk_shifts(doc, net, sol, warped)
         hallways, walls = _hallways(doc, net, sol, walks, warped)
         cached = FloorMap(walls=walls, hallways=hallways, landmarks=landmarks), walks
         sol.__dict__["_solved_parts"] = cached

@@ -186,15 +186,15 @@ def test_the_bundled_lab_is_not_made_worse_on_its_own_checks(sample_document):
     assert doc.map.source == "optimized"
 
 
-def test_the_floor_is_placed_by_the_landmarks_that_moved_least():
+def test_the_floors_shift_is_robust_to_points_moved_far():
     from floored.adjust.anchor import robust_shift
 
     rng = np.random.default_rng(0)
     p = rng.uniform(0, 50, (40, 2))
     q = p + [0.4, -0.2] + rng.normal(0, 0.05, p.shape)
-    q[:8] += [5.0, 3.0]  # one hallway's landmarks moved far by the cues
+    q[:8] += [5.0, 3.0]  # walks that the input placed far from the others
     shift = robust_shift(p, q)
-    # Huber bounds each far landmark's pull to 1 m of weight: 8 of 40 pull 0.25 m at
+    # Huber bounds each far point's pull to 1 m of weight: 8 of 40 pull 0.25 m at
     # most, where the plain mean is dragged 1.2 m.
     assert np.hypot(*(shift - [0.4, -0.2])) < 0.3
     assert np.hypot(*(np.mean(q - p, axis=0) - [0.4, -0.2])) > 1.0

@@ -14,6 +14,7 @@ import copy
 
 import numpy as np
 import pytest
+import shapely
 
 from floored.adjust.network import NetworkParams, build_network
 from floored.builtin_cues.corners import RightAngleCorners
@@ -65,16 +66,22 @@ def test_a_turned_and_shifted_input_gives_the_same_plan_moved(plans):
     assert max(moved) < 0.15
     a, b = map_hallway_area(here), map_hallway_area(there)
     assert a.symmetric_difference(b).area < 0.01 * a.area
-    # Rooms: the same shapes, and in all within 1.5% of their area. Where two rooms'
-    # walks overlap, the room set's cut between them is a choice that a rounding error
-    # can flip (a shared wall a metre over, seen on one pair); with OpenCV's float32
-    # geometry in site coordinates, a circle came out a polygon and rooms moved by
-    # metres (the total difference was 16%).
+    # Rooms: the same shapes; the rooms together cover the same area within 1%, and no
+    # room differs by a tenth of its own area. Where two rooms' walks overlap, the room
+    # set's cut between them is a choice that a rounding error can flip: the cut through
+    # the overlap's middle, or at its edge where one room reaches no more than
+    # ``CAP_M`` past it, a shared wall a metre over, which moves area from one room to
+    # the other (6.9% of the lab's R9 on this floor) and leaves their union as it was.
+    # With OpenCV's float32 geometry in site coordinates, a circle came out a polygon
+    # and rooms moved by metres (the total difference was 16%).
     shapes = {r.id: r.shape for r in here.rooms}
     assert {r.id: r.shape for r in there.rooms} == shapes
     rooms = {r.id: room_polygon(r) for r in here.rooms}
-    differ = sum(room_polygon(r).symmetric_difference(rooms[r.id]).area for r in there.rooms)
-    assert differ < 0.015 * sum(p.area for p in rooms.values())
+    for r in there.rooms:
+        assert room_polygon(r).symmetric_difference(rooms[r.id]).area < 0.1 * rooms[r.id].area
+    union_here = shapely.union_all(list(rooms.values()))
+    union_there = shapely.union_all([room_polygon(r) for r in there.rooms])
+    assert union_here.symmetric_difference(union_there).area < 0.01 * union_here.area
 
 
 def test_walks_written_five_times_as_densely_give_the_same_hallways():

@@ -57,6 +57,16 @@ def _beside(offset: float, seed: int = 0) -> dict:
     return data
 
 
+def _across_plan(doc, walk: np.ndarray) -> np.ndarray:
+    """Where a walk's points lie across the plan's one straight hallway, from its axis
+    (the floor as a whole is placed by its walks' starts, so not at y = 0 here, where
+    one of the two walks was put beside the corridor: checked relative to it)."""
+    (h,) = [h for h in doc.map.hallways if h.straight]
+    a, b = np.asarray(h.axis, dtype=float)
+    u = (b - a) / np.hypot(*(b - a))
+    return (walk - a) @ np.array([-u[1], u[0]])
+
+
 def test_a_walk_placed_beside_its_corridor_is_moved_onto_it():
     doc = parse_document(_beside(3.0))
     before = map_hallway_area(build_uncorrected_map(doc))
@@ -66,9 +76,10 @@ def test_a_walk_placed_beside_its_corridor_is_moved_onto_it():
     _, y0, _, y1 = area.bounds
     assert y1 - y0 < 3.0, "one corridor, not two side by side"
     walk = plan_traces(doc, doc.map)[[t.id for t in doc.traces].index("T9")]
-    assert np.abs(np.median(walk[:, 1])) < 1.25  # inside the corridor's walls
+    (corridor,) = doc.map.hallways
+    assert corridor.straight and corridor.width is not None
+    assert np.abs(np.median(_across_plan(doc, walk))) < 0.5 * corridor.width  # inside its walls
     assert check_plan(doc, doc.map).trace_coverage > 0.99
-    assert [h.id for h in doc.map.hallways if not h.straight] == []
 
 
 def test_a_walk_of_the_hallway_but_outside_its_walls_is_moved_inside():
@@ -77,7 +88,7 @@ def test_a_walk_of_the_hallway_but_outside_its_walls_is_moved_inside():
     doc = parse_document(_beside(1.9))
     optimize(doc, _registry(CollinearWalls, RightAngleCorners))
     walk = plan_traces(doc, doc.map)[[t.id for t in doc.traces].index("T9")]
-    assert np.abs(np.median(walk[:, 1])) < 1.0
+    assert np.abs(np.median(_across_plan(doc, walk))) < 1.0
     rest = [h for h in doc.map.hallways if not h.straight]
     assert sum(shapely.Polygon(h.polygon).area for h in rest) < 1.0, "no band beside it"
     assert check_plan(doc, doc.map).trace_coverage > 0.99
