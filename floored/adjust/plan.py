@@ -53,6 +53,7 @@ from floored.model import (
     Room,
     Wall,
 )
+from floored.model.samples import normalise_phi
 from floored.structure.lines import angle_diff_pi
 from floored.structure.room_set import ArrangedRooms, arrange_rooms
 from floored.structure.rooms import DOOR_REACH_M, entered, place_room
@@ -378,12 +379,12 @@ def solved_landmarks(net: HallwayNetwork, sol: Solution, ids: list[str]) -> list
     moved, turn = warp_points(binding, xy_in, net.nodes, sol.rotation, sol.translation)
     out = []
     for k, lid in enumerate(ids):
-        xy, phi = moved[k], float(np.mod(sol.evidence[lid].phi + turn[k], np.pi))
+        xy, phi = moved[k], float(normalise_phi(sol.evidence[lid].phi + turn[k]))
         wall = sol.walls.get(sol.wall_of.get(lid, ""))
         if wall is not None:
             n = np.array([-np.sin(wall.theta), np.cos(wall.theta)])
             xy = xy - ((xy - wall.origin) @ n) * n
-            phi = float(np.mod(wall.theta, np.pi))
+            phi = float(normalise_phi(wall.theta))
         out.append(LandmarkEstimate(lid, float(xy[0]), float(xy[1]), phi))
     return out
 

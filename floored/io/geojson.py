@@ -37,6 +37,7 @@ from floored.model.attributes import (
     door_width,
     room_attributes,
 )
+from floored.model.samples import normalise_phi
 
 CIRCLE_VERTICES = 72
 
@@ -244,7 +245,7 @@ def map_feature_collection(doc: Document) -> dict[str, Any]:
                 "landmark",
                 e.id,
                 kind=kinds.get(e.id, "other"),
-                phi=float(np.mod(e.phi, np.pi)),
+                phi=float(normalise_phi(e.phi)),
                 **doors.get(e.id, {}),
             )
         )

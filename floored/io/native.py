@@ -42,6 +42,7 @@ from floored.model import (
     TruthLandmark,
     Wall,
 )
+from floored.model.samples import normalise_phi
 
 TOP_KEYS = ("format", "version", "units", "name", "georef", "landmarks", "traces", "map", "truth")
 
@@ -358,7 +359,7 @@ def _map(value: Any, path: str) -> FloorMap:
             id=ident(e, p),
             x=jr.number(jr.required(e, "x", p), jr.child(p, "x")),
             y=jr.number(jr.required(e, "y", p), jr.child(p, "y")),
-            phi=float(np.mod(jr.number(jr.required(e, "phi", p), jr.child(p, "phi")), np.pi)),
+            phi=float(normalise_phi(jr.number(jr.required(e, "phi", p), jr.child(p, "phi")))),
             extra=jr.extra(e, ("id", "x", "y", "phi")),
         )
         for e, p in items("landmarks")
@@ -449,7 +450,7 @@ def _truth(value: Any, path: str) -> Truth:
                 id=jr.string(jr.required(e, "id", p), jr.child(p, "id")),
                 x=jr.number(jr.required(e, "x", p), jr.child(p, "x")),
                 y=jr.number(jr.required(e, "y", p), jr.child(p, "y")),
-                phi=float(np.mod(jr.number(jr.required(e, "phi", p), jr.child(p, "phi")), np.pi)),
+                phi=float(normalise_phi(jr.number(jr.required(e, "phi", p), jr.child(p, "phi")))),
                 extra=jr.extra(e, ("id", "x", "y", "phi")),
             )
         )

@@ -15,6 +15,8 @@ from typing import Any
 
 import numpy as np
 
+from floored.model.samples import normalise_phi
+
 
 def turned(raw: dict[str, Any], degrees: float, shift: tuple[float, float]) -> dict[str, Any]:
     """The document turned by ``degrees`` counter-clockwise about the origin, then
@@ -46,7 +48,7 @@ def turned(raw: dict[str, Any], degrees: float, shift: tuple[float, float]) -> d
     if truth:
         for lm in truth.get("landmarks", []):
             (lm["x"],), (lm["y"],) = move([lm["x"]], [lm["y"]])
-            lm["phi"] = float(np.mod(lm["phi"] + a, np.pi))
+            lm["phi"] = float(normalise_phi(lm["phi"] + a))
         for kind in ("hallways", "rooms"):
             for item in truth.get(kind, []):
                 item["polygon"] = move_points(item["polygon"])

@@ -12,6 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from floored.model.samples import normalise_phi
+
 
 def direction(phi: float) -> np.ndarray:
     """Unit vector along a wall of orientation ``phi``."""
@@ -38,9 +40,7 @@ def circular_mean_pi(phi: np.ndarray, weights: np.ndarray | None = None) -> floa
     phi = np.asarray(phi, dtype=np.float64)
     w = np.ones_like(phi) if weights is None else np.asarray(weights, dtype=np.float64)
     angle = 0.5 * np.arctan2(np.sum(w * np.sin(2 * phi)), np.sum(w * np.cos(2 * phi)))
-    out = float(np.mod(angle, np.pi))
-    # np.mod of a tiny negative angle rounds to pi itself, outside [0, pi).
-    return 0.0 if out >= np.pi else out
+    return float(normalise_phi(angle))  # np.mod alone can round a mean just below 0 to pi
 
 
 def angle_diff_pi(a: float | np.ndarray, b: float | np.ndarray) -> np.ndarray:

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from shapely.geometry import LineString
 
+from floored.model.samples import normalise_phi
 from floored.structure.lines import Line, angle_diff_pi, direction, normal
 
 
@@ -27,7 +28,7 @@ def principal_axis(points: np.ndarray) -> tuple[float, np.ndarray]:
     cov = q.T @ q
     w, v = np.linalg.eigh(cov)
     u = v[:, int(np.argmax(w))]
-    return float(np.mod(np.arctan2(u[1], u[0]), np.pi)), c
+    return float(normalise_phi(np.arctan2(u[1], u[0]))), c
 
 
 @dataclass

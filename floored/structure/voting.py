@@ -33,6 +33,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
+from floored.model.samples import normalise_phi
 from floored.structure.lines import Line, angle_diff_pi, normal, offsets
 
 SPREAD_DEG = 2.0
@@ -147,7 +148,7 @@ def _line_at(a: Accumulator, i: float, j: float) -> Line:
     # The line through q = centroid + rho_local * n(theta). Expressing it from a point
     # keeps it right when theta wraps into [0, pi) (the normal flips).
     q = a.centre + rho_local * normal(theta)
-    wrapped = float(np.mod(theta, np.pi))
+    wrapped = float(normalise_phi(theta))
     return Line(phi=wrapped, d=float(offsets(q[0], q[1], wrapped)))
 
 

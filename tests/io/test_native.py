@@ -71,6 +71,16 @@ def test_phi_is_normalised_modulo_pi_and_weights_to_one(doc_dict):
     assert doc.landmarks[0].samples.weight.sum() == pytest.approx(1.0)
 
 
+def test_a_plan_or_truth_orientation_just_below_zero_reads_as_zero(doc_dict):
+    # np.mod(-1e-17, pi) is pi itself, outside [0, pi): the samples were wrapped
+    # right, the plan's and the truth's landmarks were not.
+    doc_dict["map"] = {"landmarks": [{"id": "L1", "x": 1.0, "y": 2.0, "phi": -1e-17}]}
+    doc_dict["truth"]["landmarks"][0]["phi"] = -1e-17
+    doc = parse_document(doc_dict)
+    assert doc.map.landmarks[0].phi == 0.0
+    assert doc.truth.landmarks[0].phi == 0.0
+
+
 def test_map_section_round_trips(doc_dict):
     doc_dict["map"] = {
         "source": "optimized",
