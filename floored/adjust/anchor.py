@@ -17,7 +17,10 @@ The landmarks together with the starts (each set half the weight) gave less (66.
 weighted down with distance walked, the same or less. With the entrances' fixes made
 poor (2 m, 3 degrees; 30 floors at 100 particles), the starts still placed the floors
 better than the landmarks (floors worse than their input 20 -> 17): a start's error is
-its own, where the landmarks share their walks' drift.
+its own, where the landmarks share their walks' drift. The Huber scale hardly matters
+(0.3 to 2 m: landmark p90 2.79-2.81 m, hallway F 67.0-67.4% on the 30 floors); the
+plain mean, which lets a walk matched to the map metres off pull in full, gives 2.83 m
+and 66.0%.
 
 Only a shift, not a turn. A rigid fit (turn and shift) was measured too: over the 30
 simulated floors, by the landmarks, it cut the mean landmark p90 from 3.05 to 2.97 m,
