@@ -50,13 +50,16 @@ orientations do: over the 118 hallways with walls of the 30 accuracy floors, mea
 error 2.33 against 2.74 degrees, p90 4.78 against 6.19. Voted within the 8 degrees of
 a free wall, a grid hallway's walls came out 7.5 degrees off its walks, and the solve,
 which holds them parallel to the hallway, squeezed it to its 0.6 m bound."""
-ROOM_ACROSS_DEG = 45.0
+ROOM_ACROSS_DEG = 65.0
 """A door turned past ``ASSIGN_ANGLE_DEG`` still belongs to a hallway whose wall its room
 walk goes across: the way in (door to the walk's middle) within this of the hallway's
-normal, so more across than along (a room beside a perpendicular hallway lies along
-it). With the sightings' errors three times the simulator's defaults
-(``sight_pos_sd=0.6,sight_phi_sd=8``), 56 of a grid's 87 doors were turned past the
-angle gate and most of their rooms left out or unreachable."""
+normal. A room twice as wide along its hallway as it is deep, its door at a corner,
+has its way in 63 degrees off the normal; at 45 degrees (until session 13: more across
+than along) such a room was left out of its hallway's walls and unreachable (grid seed
+1's R47, its door turned 24 degrees). A room beside a perpendicular hallway lies along
+this one, its way in near 90 degrees. With the sightings' errors three times the
+simulator's defaults (``sight_pos_sd=0.6,sight_phi_sd=8``), 56 of a grid's 87 doors
+were turned past the angle gate and most of their rooms left out or unreachable."""
 ASSIGN_OFFSET_M = 4.0
 """A wall within this of a walked centreline (half a wide 5 m hallway plus the across
 error of a single landmark, p90 ~2 m in rough inputs) belongs to that hallway; a door

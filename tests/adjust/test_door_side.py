@@ -150,6 +150,22 @@ def test_a_door_turned_past_the_angle_gate_belongs_to_the_hallway_its_room_is_ac
     assert assign_landmarks(doc, build_network(doc))["D1"] == (seg.id, room_side)
 
 
+def test_a_turned_door_at_the_corner_of_a_wide_room_belongs_to_its_hallway():
+    # A 10 m wide, 5 m deep room north of the corridor, its door 0.5 m from its west
+    # corner: the way in (door to the walk's middle) is 61 degrees off the corridor's
+    # normal, which a gate of 45 degrees took for a room beside another hallway
+    # (grid seed 1's R47, left unreachable so).
+    data = _turned_door(60.0)
+    ring = np.array([[17.5, 1.25], [27.0, 1.25], [27.0, 6.25], [17.0, 6.25], [17.0, 1.25]])
+    door = next(lm for lm in data["landmarks"] if lm["id"] == "D1")
+    door["samples"]["x"] = (np.asarray(door["samples"]["x"]) - 2.5).tolist()
+    walk = next(t for t in data["traces"] if t["id"] == "TR1")
+    walk["points"] = room_walk(ring, seed=4).tolist()
+    doc = parse_document(data)
+    seg, room_side = _hallway_and_room_side(doc, 3.0)
+    assert assign_landmarks(doc, build_network(doc))["D1"] == (seg.id, room_side)
+
+
 def test_a_turned_door_whose_room_walk_runs_along_the_hallway_is_not_its():
     # The room walk goes along the corridor (east), not across it: a room beside
     # another hallway, so the turned door is left out as before.

@@ -29,9 +29,17 @@ def test_cancel_abandons_a_hung_cue_and_run_all_works_again(qtbot, make_window, 
     panel = window.cues_panel
     for _ in range(2):  # the second time: Run all is not refused
         assert panel.run_all.isEnabled()
-        panel.run_all.click()
-        qtbot.waitUntil(lambda: window.runner.running, timeout=2000)
-        qtbot.wait(300)  # the sleeper is asleep by now (it runs after the corners)
+        # The sleeper runs after the corners: wait for them, then it is asleep. (A fixed
+        # 300 ms from the start failed on a loaded machine, where the corners were
+        # still running at the Cancel, so the sleeper never started.)
+        with qtbot.waitSignal(
+            window.runner.cueFinished,
+            timeout=20000,
+            check_params_cb=lambda run: run.cue_id == "test-corners",
+        ):
+            panel.run_all.click()
+        assert window.runner.running
+        qtbot.wait(300)
         start = time.perf_counter()
         with qtbot.waitSignal(window.runner.finished, timeout=5000) as blocker:
             panel.cancel.click()
