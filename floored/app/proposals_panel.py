@@ -27,6 +27,7 @@ from PySide6.QtWidgets import (
 )
 
 from floored.app.leaf_steps import LeafSteps
+from floored.app.settings import ACCEPT_ALL_DEFAULT
 from floored.app.style import details_label
 from floored.cues.api import Proposal
 
@@ -135,7 +136,7 @@ class ProposalsPanel(LeafSteps, QWidget):
         self.threshold.setRange(0.0, 1.0)
         self.threshold.setSingleStep(0.05)
         self.threshold.setDecimals(2)
-        self.threshold.setValue(0.8)
+        self.threshold.setValue(ACCEPT_ALL_DEFAULT)
         self.threshold.setToolTip("Confidence from which 'Accept all' accepts")
         self.accept_all_button = QPushButton("Accept all ≥")
         self.accept_all_button.setObjectName("accept_all")

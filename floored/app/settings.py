@@ -11,11 +11,20 @@ from pathlib import Path
 
 from PySide6.QtCore import QByteArray, QCoreApplication, QSettings, QStandardPaths
 
+from floored.cues.options import CueOptions
+
 ORGANIZATION = "floored"
 APPLICATION = "floored"
 MAX_RECENT = 10
 
 _data_override: Path | None = None
+
+ACCEPT_ALL_DEFAULT = CueOptions().min_confidence
+"""Where 'Accept all' starts: the confidence from which ``floored optimize``'s default
+policy accepts (0.5, the cues' ``min_confidence``), so that one click gives the plan
+the batch gives. At 0.80 (until session 13) it left out the corners and walls between,
+and the plan came out worse than the batch's and than its input: on the lab, seed 1,
+landmark p90 1.64 -> 1.75 m (the batch: 1.23), on wing45 seed 1 3.37 -> 3.39 m (1.19)."""
 
 
 def set_identity() -> None:
@@ -114,11 +123,11 @@ class Settings:
         self.qsettings.setValue(f"layers/{key}", visible)
 
     def accept_threshold(self) -> float:
-        """The confidence of 'Accept all above'."""
+        """The confidence of 'Accept all above' (``ACCEPT_ALL_DEFAULT`` until changed)."""
         try:
-            return float(self.qsettings.value("review/accept_threshold", 0.8))
+            return float(self.qsettings.value("review/accept_threshold", ACCEPT_ALL_DEFAULT))
         except (TypeError, ValueError):
-            return 0.8
+            return ACCEPT_ALL_DEFAULT
 
     def set_accept_threshold(self, value: float) -> None:
         self.qsettings.setValue("review/accept_threshold", float(value))

@@ -199,3 +199,32 @@ def test_builtin_cues_accept_everything_then_undo_is_byte_identical(qtbot, make_
     window.act_redo.trigger()
     assert dumps_document(window.session.doc) == after
     assert all(panel.state(p) == "accepted" for p in panel.proposals())
+
+
+def test_accept_all_at_its_default_gives_a_plan_better_than_the_input(qtbot, make_window, lab_doc):
+    # Where Accept all starts is the batch's default policy (the cues' min_confidence):
+    # at 0.80 it left out the lab's lower corners and walls, and the plan's landmarks
+    # came out worse than the input's (p90 1.64 -> 1.75 m, the metrics dock red).
+    import pytest
+
+    from floored.cues.options import CueOptions
+    from floored.evaluate import evaluate_map
+    from floored.mapping import build_uncorrected_map
+    from floored.registry import Registry
+
+    registry = Registry.discover()
+    if not {"walls", "corners", "rooms"} <= {r.id for r in registry.loaded()}:
+        pytest.skip("the built-in cues are not installed")
+    truth = lab_doc.truth
+    lab_doc.truth = None  # no evaluation in the background
+    window = make_window(lab_doc, registry=registry)
+    panel = window.proposals_panel
+    assert panel.threshold.value() == CueOptions().min_confidence
+    run_all(qtbot, window, timeout=30000)
+    panel.accept_all_button.click()
+    assert not window.last_error
+    doc = window.session.doc
+    before = evaluate_map(build_uncorrected_map(doc), truth)
+    after = evaluate_map(doc.map, truth)
+    assert after.location_error_m.p90 < before.location_error_m.p90
+    assert after.hallway.f_score > before.hallway.f_score
