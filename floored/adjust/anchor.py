@@ -102,10 +102,4 @@ def anchored(sol: Solution, net: HallwayNetwork, starts: tuple[np.ndarray, np.nd
     inp, plan = starts
     if not len(inp):
         return sol
-    shift = robust_shift(plan, inp)
-    out = moved(sol, net, 0.0, shift)
-    known = sol.__dict__.get("_walks")
-    if known is not None:  # the floor's walks move with it; their shifts stay
-        warped, walks = known
-        out.__dict__["_walks"] = ({k: w + shift for k, w in warped.items()}, walks)
-    return out
+    return moved(sol, net, 0.0, robust_shift(plan, inp))

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from floored.adjust.anchor import anchored
 from floored.adjust.constraints import PLACED_ON_PLAN, Constraint, Through, from_json, to_json
 from floored.adjust.network import HallwayNetwork, build_network
-from floored.adjust.plan import build_plan, landmark_evidence, walk_starts
+from floored.adjust.plan import build_plan, carry_walks, landmark_evidence, walk_starts
 from floored.adjust.solver import Solution, solve
 from floored.adjust.through import corridor_network
 from floored.commands import Command, MapCommand
@@ -125,7 +125,7 @@ def _solution(doc: Document, net: HallwayNetwork, constraints: list[Constraint])
             cache.pop(next(iter(cache)))
         evidence = landmark_evidence(doc)
         sol = solve(net, evidence, constraints)
-        cache[key] = anchored(sol, net, walk_starts(doc, net, sol))
+        cache[key] = carry_walks(sol, anchored(sol, net, walk_starts(doc, net, sol)))
     return cache[key]
 
 

@@ -149,8 +149,8 @@ def walk_starts(doc: Document, net: HallwayNetwork, sol: Solution) -> tuple[np.n
     """Every hallway walk's first point in the input and in the plan of ``sol``: warped,
     then moved onto its hallway as :func:`walk_shifts` moves it (both move with the
     floor as a whole, so the shift of :func:`floored.adjust.anchor.anchored` leaves
-    their difference as it is). The warped walks and shifts are remembered on ``sol``
-    for :func:`_solved_parts` of the anchored solution, which moves them with it."""
+    their difference as it is). The warped walks and shifts are remembered on ``sol``,
+    for :func:`carry_walks` to hand to the anchored solution."""
     warped = warped_walks(doc, net, sol)
     walks = walk_shifts(doc, net, sol, warped)
     sol.__dict__["_walks"] = (warped, walks)
@@ -163,6 +163,19 @@ def walk_starts(doc: Document, net: HallwayNetwork, sol: Solution) -> tuple[np.n
         dtype=np.float64,
     )
     return inp, out
+
+
+def carry_walks(sol: Solution, placed: Solution) -> Solution:
+    """``placed`` (``sol`` shifted as a whole) with the warped walks and walk shifts that
+    :func:`walk_starts` remembered on ``sol``, the walks moved by the same shift (the
+    shifts stay: they do not change with the floor's place), so that
+    :func:`_solved_parts` need not warp and shift every walk again."""
+    known = sol.__dict__.get("_walks")
+    if known is not None and len(sol.translation):
+        warped, walks = known
+        shift = placed.translation[0] - sol.translation[0]
+        placed.__dict__["_walks"] = ({k: w + shift for k, w in warped.items()}, walks)
+    return placed
 
 
 def released_runs(doc: Document, net: HallwayNetwork) -> list[dict]:
@@ -897,7 +910,7 @@ def _solved_parts(
     cached = sol.__dict__.get("_solved_parts")
     if cached is None:
         landmarks = _landmarks(doc, net, sol)
-        known = sol.__dict__.get("_walks")  # from the walk starts that placed the floor
+        known = sol.__dict__.get("_walks")  # from the walk starts that placed it (carry_walks)
         if known is not None:
             warped, walks = known
         else:

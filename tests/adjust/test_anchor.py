@@ -84,3 +84,25 @@ def test_a_corridor_whose_walks_all_drifted_one_way_is_placed_by_their_starts():
     lms = {e.id: e for e in doc.map.landmarks}
     err = [abs(lms[t.id].y - t.y) for t in doc.truth.landmarks]
     assert float(np.median(err)) < 1.2
+
+
+def test_the_walks_carried_to_the_placed_floor_are_the_walks_warped_afresh():
+    # The warped walks and their shifts computed for the walk starts are moved with the
+    # floor's shift and reused for its plan: the same plan as warping them again.
+    from floored.adjust.engine import _solution, accepted_constraints, network_of
+    from floored.adjust.plan import build_plan
+    from floored.geometry import map_hallway_area
+
+    doc = parse_document(_drifted_corridor())
+    reg = Registry()
+    assert reg.add(CollinearWalls, "test").loaded
+    optimize(doc, reg)
+    constraints = accepted_constraints(doc)
+    net = network_of(doc)
+    sol = _solution(doc, net, constraints)
+    assert "_walks" in sol.__dict__
+    reused = map_hallway_area(build_plan(doc, net, sol, constraints)[0])
+    sol.__dict__.pop("_walks")
+    sol.__dict__.pop("_solved_parts", None)
+    fresh = map_hallway_area(build_plan(doc, net, sol, constraints)[0])
+    assert reused.symmetric_difference(fresh).area < 1e-6 * fresh.area
