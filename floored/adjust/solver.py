@@ -78,6 +78,11 @@ MIN_HALLWAY_WIDTH_M = 0.6
 with the widths bounded there (``least_squares``' bounds). Narrower than anyone
 walks, so a hallway squeezed against it is a plan the checks see as worse (its walks
 fall outside), never a negative width."""
+LSMR_TOL = 1e-7
+"""Tolerances of each step's inner sparse solve (LSMR; scipy's default 1e-6). Steps
+solved that loosely took the lab twice the iterations (31 against 15, 66 against 43 ms)
+to a plan 18 mm from the optimum of a solve to 1e-13 (14 mm at 1e-7); the grid's solve
+costs a sixth more (69 -> 81 ms), its nodes within 3 mm either way."""
 LOSS_SCALE = 3.0
 """Residuals within 3 standard deviations count in full (soft-L1 beyond)."""
 BLAS_THREADS = 1
@@ -86,6 +91,21 @@ trust-region steps (norms and dots of 10^5 numbers), which a second thread does 
 speed up, and on a machine whose cores are busy each call waited for one: a norm took
 5.0 ms with two OpenBLAS threads and 0.13 ms with one, at load 8 (14.6 s of the
 5,016-landmark floor's profile). threadpoolctl sets it for the solve only."""
+
+
+def csr_pattern(rows: np.ndarray, cols: np.ndarray, n_rows: int) -> dict[str, np.ndarray]:
+    """The CSR structure of a matrix given as (row, column) entries, duplicates merged:
+    its ``indices`` and ``indptr``, and each entry's ``slot`` in the merged data, so
+    that ``np.bincount(slot, values)`` is its data. The Jacobian's pattern is the same
+    at every step of the solve; building it once took a third off each evaluation."""
+    order = np.lexsort((cols, rows))
+    r, c = rows[order], cols[order]
+    new = np.ones(len(r), dtype=bool)
+    new[1:] = (r[1:] != r[:-1]) | (c[1:] != c[:-1])
+    slot = np.empty(len(r), dtype=np.intp)
+    slot[order] = np.cumsum(new) - 1
+    indptr = np.searchsorted(r[new], np.arange(n_rows + 1))
+    return {"indices": c[new].astype(np.int32), "indptr": indptr.astype(np.int32), "slot": slot}
 
 
 @dataclass
@@ -434,6 +454,7 @@ def solve(
         return thr_sgn * db - da
 
     th_col = H0 + 4 * root  # the column each hallway's (tied) orientation lives in
+    pattern: dict[str, np.ndarray] = {}
 
     def jac(x: np.ndarray) -> sparse.csr_matrix:
         """The Jacobian of ``fun``, analytic, in the order of its residuals (a finite
@@ -447,10 +468,12 @@ def solve(
         cols: list[np.ndarray] = []
         vals: list[np.ndarray] = []
         row = 0
+        first = not pattern
 
         def put(r: np.ndarray, c: np.ndarray, v: np.ndarray) -> None:
-            rows.append(np.broadcast_to(r, np.shape(v)).ravel())
-            cols.append(np.broadcast_to(c, np.shape(v)).ravel())
+            if first:  # the pattern does not depend on x: its indices are kept once
+                rows.append(np.broadcast_to(r, np.shape(v)).ravel())
+                cols.append(np.broadcast_to(c, np.shape(v)).ravel())
             vals.append(np.asarray(v, dtype=np.float64).ravel())
 
         n_e = len(ei)
@@ -543,11 +566,11 @@ def solve(
                 put(r, th_col[k], -sign * along / st)
                 put(r, H0 + 4 * k + 1, -sign * np.ones(n_t) / st)
             row += n_t
-        m = sparse.coo_matrix(
-            (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-            shape=(row, n_vars),
-        )
-        return m.tocsr()  # duplicates (a node bound twice, a tied turn) are summed
+        if first:
+            pattern.update(csr_pattern(np.concatenate(rows), np.concatenate(cols), row))
+        # duplicates (a node bound twice, a tied turn) are summed
+        data = np.bincount(pattern["slot"], np.concatenate(vals), len(pattern["indices"]))
+        return sparse.csr_matrix((data, pattern["indices"], pattern["indptr"]), shape=(row, n_vars))
 
     x0 = np.zeros(n_vars)
     if len(hallways):
@@ -570,6 +593,7 @@ def solve(
                 gtol=SOLVE_TOL,
                 max_nfev=200,
                 bounds=bounds,
+                tr_options={"atol": LSMR_TOL, "btol": LSMR_TOL},
             )
 
         with threadpool_limits(limits=BLAS_THREADS, user_api="blas"):
