@@ -8,6 +8,8 @@ and landmarks are assigned to a segment and a side afterwards (:mod:`.assign`):
 2. Runs of one hallway (parallel, laterally close, overlapping or nearly touching along
    it) are grouped by union-find; a group is a *segment*, fitted by total least squares
    over its points.
+   A segment whose walks all step across at one station is cut there into two, side
+   by side at a *jog* (:mod:`.jogs`), joined by an edge of the deformation graph.
 3. Two segments whose centrelines cross within ``reach_m`` of both meet at a
    *junction* (L, T or X, by whether the crossing is at an end or inside each).
 4. Nodes are placed along every segment every ``node_spacing_m`` at the walked
@@ -27,6 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import shapely
 
+from floored.adjust.jogs import JogParams, find_jog
 from floored.model import Document
 from floored.structure.lines import angle_diff_pi, direction, normal
 from floored.structure.strip import Strip
@@ -56,6 +59,8 @@ class NetworkParams:
     """... and overlap or leave at most this gap along it."""
     reach_m: float = 4.0
     """A segment ending this close to another's centreline meets it."""
+    jogs: JogParams = field(default_factory=JogParams)
+    """How a hallway's walks are seen to step across at a jog (:mod:`.jogs`)."""
     min_segment_m: float = 6.0
     """A group of runs shorter than this (a jog, a step aside) is not a hallway segment;
     its points stay walked area."""
@@ -158,6 +163,9 @@ class HallwayNetwork:
     """(segment, node) pairs of nodes taken off a segment's chain that its walks still
     lie near (a corridor's false junction, :mod:`floored.adjust.through`): those walks
     are warped along their segment, not with the node."""
+    jogs: list[tuple[str, str]] = field(default_factory=list)
+    """Pairs of segments that one hallway's walks step between (:mod:`.jogs`): two
+    straight hallways side by side at a jog, their nodes there joined by an edge."""
 
     def segment(self, segment_id: str) -> Segment:
         """The segment with this id (KeyError when there is none)."""
@@ -562,6 +570,7 @@ def build_network(doc: Document, params: NetworkParams | None = None) -> Hallway
         for g in groups
     ]
     raw = _merge_duplicates(raw, params)
+    raw, jogs = split_at_jogs(doc, raw, params)
     hallway_traces = [t for t in doc.traces if t.kind == "hallway"]
     width = estimate_hallway_width(hallway_traces, best_estimates(doc))
     depth = shallow_room_depth(doc, params.room_depth_quantile)
@@ -574,7 +583,81 @@ def build_network(doc: Document, params: NetworkParams | None = None) -> Hallway
     raw.sort(key=lambda s: (round(float(s.centre[0])), round(float(s.centre[1])), s.phi))
     for k, s in enumerate(raw, start=1):
         s.id = f"S{k}"
-    return _with_nodes(raw, find_junctions(raw, params), loose, width, params)
+    kept = {id(s) for s in raw}  # a jog's side may have become a bundle or too short
+    jogs = [(a, b, x) for a, b, x in jogs if id(a) in kept and id(b) in kept]
+    return _with_nodes(raw, find_junctions(raw, params), loose, width, params, jogs)
+
+
+def _walk_profiles(
+    s: Segment, trace_xy: dict[int, np.ndarray]
+) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Each walk's points in ``s`` (its runs of one trace together) as (stations,
+    offsets) along ``s``'s axis."""
+    by_walk: dict[int, list[np.ndarray]] = {}
+    for ti, i, j in s.runs:
+        by_walk.setdefault(ti, []).append(trace_xy[ti][i : j + 1])
+    walks = (np.vstack(parts) for _, parts in sorted(by_walk.items()))
+    return [(s.station(pts), s.offset(pts)) for pts in walks]
+
+
+def _split_at(
+    s: Segment, station: float, trace_xy: dict[int, np.ndarray], overlap: float
+) -> tuple[Segment, Segment]:
+    """``s`` cut at ``station`` into the segment before it and the one after, each walk
+    run cut where it passes; each side reaches ``overlap`` past the cut, as two
+    hallways at a jog overlap where people cross over."""
+    sides: tuple[list, list] = ([], [])
+    for ti, i, j in s.runs:
+        after = s.station(trace_xy[ti][i : j + 1]) >= station
+        if after.all() or not after.any():
+            sides[int(after[0])].append((ti, i, j))
+            continue
+        m = i + int(np.flatnonzero(after != after[0])[0])
+        sides[int(after[0])].append((ti, i, m))
+        if j > m:
+            sides[1 - int(after[0])].append((ti, m, j))
+    out = []
+    for runs, reach in zip(sides, (station + overlap, station - overlap), strict=True):
+        pts = np.vstack([trace_xy[ti][i : j + 1] for ti, i, j in runs])
+        part = Segment.of(pts, runs)
+        part.s0, part.s1 = part.extent_along(np.vstack([pts, s.point(reach)[None]]))
+        out.append(part)
+    return out[0], out[1]
+
+
+def split_at_jogs(
+    doc: Document, segments: list[Segment], params: NetworkParams
+) -> tuple[list[Segment], list[tuple[Segment, Segment, np.ndarray]]]:
+    """Segments whose walks step across at a jog (:func:`.jogs.find_jog`) cut there into
+    two, again until none has one; returns the segments and each jog's (segment before,
+    segment after, point on the cut segment's axis)."""
+    trace_xy: dict[int, np.ndarray] = {}
+    for s in segments:
+        for ti, _, _ in s.runs:
+            if ti not in trace_xy:
+                trace_xy[ti] = np.asarray(doc.traces[ti].points, dtype=np.float64)
+    jp = params.jogs
+    out: list[Segment] = []
+    jogs: list[list] = []
+    todo = list(reversed(segments))
+    while todo:
+        s = todo.pop()
+        jog = find_jog(_walk_profiles(s, trace_xy), s.s0, s.s1, jp) if s.length else None
+        if jog is None:
+            out.append(s)
+            continue
+        a, b = _split_at(s, jog.station, trace_xy, jp.transition_m)
+        for pair in jogs:  # a jog of ``s`` found before is now a jog of its nearer side
+            for k in (0, 1):
+                if pair[k] is s:
+                    gap = [
+                        float(shapely.distance(p.centreline(), shapely.Point(pair[2])))
+                        for p in (a, b)
+                    ]
+                    pair[k] = a if gap[0] <= gap[1] else b
+        jogs.append([a, b, s.point(jog.station)])
+        todo += [b, a]
+    return out, [(a, b, x) for a, b, x in jogs]
 
 
 def _chain(s: Segment, pts: np.ndarray, spacing: float, nodes: list[np.ndarray]) -> list[int]:
@@ -661,8 +744,10 @@ def _with_nodes(
     loose: np.ndarray,
     width: float,
     params: NetworkParams,
+    jogs: list[tuple[Segment, Segment, np.ndarray]] = (),
 ) -> HallwayNetwork:
-    """Place the deformation nodes: shared ones at junctions, regular ones between."""
+    """Place the deformation nodes: shared ones at junctions, regular ones between, and
+    an edge across each jog between its two segments' nodes nearest to it."""
     nodes: list[np.ndarray] = []
     junctions: list[Junction] = []
     at: dict[int, list[tuple[float, int]]] = {i: [] for i in range(len(segments))}
@@ -717,5 +802,16 @@ def _with_nodes(
             s.chains.append(chain)
             edges += list(zip(chain[:-1], chain[1:], strict=True))
     node_array = np.array(nodes, dtype=np.float64).reshape(-1, 2)
+    for a, b, x in jogs:
+        ends = [s.nodes[int(np.argmin(np.hypot(*(node_array[s.nodes] - x).T)))] for s in (a, b)]
+        edges.append((ends[0], ends[1]))
     edge_array = np.array(sorted({(min(a, b), max(a, b)) for a, b in edges if a != b}), dtype=int)
-    return HallwayNetwork(segments, junctions, node_array, edge_array.reshape(-1, 2), loose, width)
+    return HallwayNetwork(
+        segments,
+        junctions,
+        node_array,
+        edge_array.reshape(-1, 2),
+        loose,
+        width,
+        jogs=[(a.id, b.id) for a, b, _ in jogs],
+    )

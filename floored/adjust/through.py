@@ -19,7 +19,9 @@ A pair is proposed as one corridor (:class:`~floored.adjust.constraints.Through`
 - one comes within ``merge_offset_m`` of the other's axis somewhere along its extent:
   the two lines cross or touch there, so the offset where they meet is a skew a turn
   of a few degrees explains. Two parallel hallways a few metres apart over their whole
-  length, a real jog, are not proposed.
+  length, a real jog, are not proposed; nor are two that the network cut apart at a
+  jog its walks step across (``HallwayNetwork.jogs``): walked from one into the other,
+  they are side by side by the walks' own evidence.
 
 Choice beyond the paper: the paper's collinear cue joins the wall segments of one
 line; a line's two stretches that a skew has moved apart are that cue's case too.
@@ -106,8 +108,9 @@ def through_pairs(net: HallwayNetwork, params: NetworkParams | None = None) -> l
         lines, predicate="dwithin", distance=params.merge_gap_m + params.reach_m
     )
     out = []
+    jogs = {frozenset(pair) for pair in net.jogs}  # walked across: side by side, not one
     for i, j in zip(left.tolist(), right.tolist(), strict=True):
-        if i < j:
+        if i < j and frozenset((segs[i].id, segs[j].id)) not in jogs:
             pair = through_pair(segs[i], segs[j], params)
             if pair is not None:
                 out.append(pair)
@@ -214,4 +217,5 @@ def corridor_network(net: HallwayNetwork, throughs: list[Through]) -> HallwayNet
         net.loose_points,
         net.width,
         released=net.released + released,
+        jogs=list(net.jogs),
     )

@@ -1,0 +1,105 @@
+"""A hallway's jog: found where every walk passing it steps across, and drawn as two
+straight hallways side by side rather than one straight hallway over both."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from floored.adjust.jogs import JogParams, find_jog
+
+P = JogParams()
+
+
+def _walks(
+    offset_at, n_walks: int = 3, length: float = 60.0, seed: int = 0
+) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Walks along an axis, a point every 0.7 m with lateral wander of 0.15 m, each at
+    ``offset_at(stations, walk)`` across."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for k in range(n_walks):
+        st = np.arange(0.0, length, 0.7) + rng.uniform(0, 0.7)
+        out.append((st, offset_at(st, k) + rng.normal(0, 0.15, len(st))))
+    return out
+
+
+def test_a_step_that_every_walk_makes_is_a_jog_at_its_station() -> None:
+    walks = _walks(lambda st, k: 0.3 * (k - 1) + np.where(st > 35.0, 1.5, 0.0))
+    jog = find_jog(walks, 0.0, 60.0, P)
+    assert jog is not None
+    assert abs(jog.station - 35.0) <= 1.0
+    assert abs(jog.step - 1.5) <= 0.2
+    assert jog.walks == 3
+
+
+def test_walks_turned_off_the_axis_and_a_bowed_hallway_have_no_jog() -> None:
+    turned = _walks(lambda st, k: np.tan(np.radians(3.0 + k)) * (st - 30.0))
+    bowed = _walks(lambda st, k: 3.0 * (1 - ((st - 30.0) / 30.0) ** 2))
+    kinked = _walks(lambda st, k: np.where(st > 30.0, np.tan(np.radians(4.0)) * (st - 30), 0.0))
+    for walks in (turned, bowed, kinked):
+        assert find_jog(walks, 0.0, 60.0, P) is None
+
+
+def test_one_walk_placed_beside_the_others_is_not_a_jog() -> None:
+    # Two walks step 1.5 m at 35 m in one of them only: they disagree.
+    walks = _walks(lambda st, k: np.where((st > 35.0) & (k == 0), 1.5, 0.0), n_walks=2)
+    assert find_jog(walks, 0.0, 60.0, P) is None
+    # A walk that only covers the far half, placed 1.5 m aside, passes no station.
+    near = _walks(lambda st, k: np.zeros_like(st), n_walks=2)
+    st = np.arange(36.0, 60.0, 0.7)
+    assert find_jog([*near, (st, np.full(len(st), 1.5))], 0.0, 60.0, P) is None
+
+
+def test_a_step_that_one_walk_makes_alone_is_not_enough() -> None:
+    walks = _walks(lambda st, k: np.where(st > 35.0, 1.5, 0.0), n_walks=1)
+    assert find_jog(walks, 0.0, 60.0, P) is None
+
+
+@pytest.fixture(scope="module")
+def office():
+    from floored.sim.buildings import BUILDINGS
+    from floored.sim.simulate import simulate
+
+    return simulate(BUILDINGS["office"](), seed=1, n_particles=30)
+
+
+def test_the_office_south_hallway_is_two_hallways_joined_at_its_jog(office) -> None:
+    """The office's south hallway steps 1.5 m north at x = 60-62 m: the network makes
+    two segments of it, joined by an edge of the deformation graph, and does not
+    propose them as one corridor."""
+    from floored.adjust.engine import network_of
+    from floored.adjust.through import through_pairs
+    from floored.io.native import parse_document
+
+    net = network_of(parse_document(office))
+    assert len(net.jogs) == 1
+    a, b = (net.segment(s) for s in net.jogs[0])
+    xs = sorted([a.ends()[:, 0], b.ends()[:, 0]], key=lambda e: e.min())
+    assert xs[0].min() < 5 and 58 < xs[0].max() < 66  # the west hallway, to the jog
+    assert 56 < xs[1].min() < 64 and xs[1].max() > 85  # the east one, from it
+    edges = {tuple(e) for e in net.edges.tolist()}
+    assert any((min(i, j), max(i, j)) in edges for i in a.nodes for j in b.nodes)
+    assert not any({p.a, p.b} == set(net.jogs[0]) for p in through_pairs(net))
+
+
+def test_the_optimised_office_draws_the_jog(office) -> None:
+    """The plan's two hallways at the jog are parallel, end to end, their centrelines
+    more than a quarter of a hallway's width apart, as the walks step at 30 particles
+    (one straight hallway over both before)."""
+    from floored.adjust.engine import network_of
+    from floored.io.native import parse_document
+    from floored.pipeline import optimize
+    from floored.registry import Registry
+
+    doc = parse_document(office)
+    optimize(doc, Registry.discover())
+    pair = network_of(doc).jogs[0]
+    axes = {h.id: np.asarray(h.axis) for h in doc.map.hallways if h.id in pair}
+    assert set(axes) == set(pair)
+    (a0, a1), (b0, b1) = axes[pair[0]], axes[pair[1]]
+    u = (a1 - a0) / np.hypot(*(a1 - a0))
+    v = (b1 - b0) / np.hypot(*(b1 - b0))
+    assert abs(u[0] * v[1] - u[1] * v[0]) < np.sin(np.radians(1.0))
+    n = np.array([-u[1], u[0]])
+    assert 0.6 <= abs(float((b0 - a0) @ n)) <= 2.4
