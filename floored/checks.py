@@ -72,7 +72,7 @@ class Problem:
     """One thing wrong with a plan, for a person to look at.
 
     ``code`` is one of ``room-overlap``, ``room-in-hallway``, ``hallway-disconnected``,
-    ``room-unreachable``, ``landmark-moved``, ``trace-uncovered``; ``objects`` are the
+    ``room-unreachable``, ``room-left-out``, ``landmark-moved``, ``trace-uncovered``; ``objects`` are the
     ids of the plan objects involved; ``geometry`` is where it is, so an editor can
     frame it.
     """
@@ -98,6 +98,10 @@ class Checks:
     hallway_components: int
     unreachable_rooms: int
     problems: list[Problem] = field(default_factory=list)
+    rooms_left_out: int = 0
+    """Walked rooms the plan does not draw because they could not be placed without
+    overlapping their neighbours (left out and reported, never drawn over them): a plan
+    that leaves out more is worse."""
 
     def table_rows(self) -> list[tuple[str, str]]:
         """(label, formatted value) per check, in report order."""
@@ -120,6 +124,7 @@ class Checks:
             ("rooms_into_hallways", "rooms into hallways"),
             ("hallway_components", "hallway parts"),
             ("unreachable_rooms", "unreachable rooms"),
+            ("rooms_left_out", "rooms walked but not drawn"),
         ):
             before, after = getattr(other, name), getattr(self, name)
             if after > before:
@@ -150,6 +155,7 @@ _ROWS = (
     ("rooms_into_hallways", "rooms into hallways", _int),
     ("hallway_components", "hallway parts", _int),
     ("unreachable_rooms", "unreachable rooms", _int),
+    ("rooms_left_out", "rooms walked, not drawn", _int),
 )
 
 
@@ -180,6 +186,7 @@ def check_plan(doc: Document, plan: FloorMap) -> Checks:
     into = _rooms_into_hallways(room_polys, room_ids, hall_area, problems)
     components = _hallway_components(hall_area, hall_polys, [h.id for h in plan.hallways], problems)
     unreachable = _unreachable_rooms(plan, room_polys, hall_area, problems)
+    left_out = _rooms_left_out(doc, plan, problems)
     return Checks(
         trace_coverage=coverage,
         landmark_move_p90=move_p90,
@@ -189,6 +196,7 @@ def check_plan(doc: Document, plan: FloorMap) -> Checks:
         hallway_components=components,
         unreachable_rooms=unreachable,
         problems=problems,
+        rooms_left_out=left_out,
     )
 
 
@@ -477,6 +485,45 @@ def _unreachable_rooms(
             )
         )
     return count
+
+
+LEFT_OUT_REACH = 2.0
+"""Metres around a left-out room's door (or its walk's first point) that its problem
+frames."""
+
+
+def _rooms_left_out(doc: Document, plan: FloorMap, problems: list[Problem]) -> int:
+    """The walked rooms that the plan's builder left out (``rooms_left_out`` in the
+    plan's ``extra``: each could not be placed without overlapping its neighbours, and
+    why) and that are still not drawn, each a problem framed at its door in the plan (or
+    where its walk starts when the plan has no estimate of the door). A room a person
+    deleted is not left out."""
+    recorded = plan.extra.get("rooms_left_out") if isinstance(plan.extra, dict) else None
+    if not isinstance(recorded, dict):
+        return 0
+    drawn = {r.id for r in plan.rooms}
+    left = sorted(rid for rid in recorded if rid not in drawn)
+    walks = {t.room: t for t in reversed(doc.traces) if t.kind == "room" and t.room}
+    est = {e.id: e for e in plan.landmarks}
+    for rid in left:
+        t = walks.get(rid)
+        door = est.get(t.door) if t is not None and t.door else None
+        if door is not None:
+            at: tuple[float, float] | None = (door.x, door.y)
+        elif t is not None and len(t.points):
+            at = (float(t.points[0][0]), float(t.points[0][1]))
+        else:
+            at = None
+        problems.append(
+            Problem(
+                code="room-left-out",
+                severity=WARNING,
+                message=str(recorded[rid]),
+                objects=(rid,) if door is None else (rid, door.id),
+                geometry=Point(at).buffer(LEFT_OUT_REACH) if at else Point(),
+            )
+        )
+    return len(left)
 
 
 __all__ = ["Checks", "Problem", "check_plan", "compare_table", "components"]

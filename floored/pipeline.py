@@ -580,5 +580,6 @@ def _judged(after: Checks, before: Checks, rooms: bool) -> str | None:
             room_overlaps=before.room_overlaps,
             rooms_into_hallways=before.rooms_into_hallways,
             unreachable_rooms=before.unreachable_rooms,
+            rooms_left_out=before.rooms_left_out,
         )
     return after.worse_than(before)

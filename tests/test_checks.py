@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from shapely.geometry import Point
 
 import floored.checks as checks_module
 from floored.checks import Checks, Problem, check_plan, compare_table
@@ -304,6 +305,7 @@ def test_worse_than_is_none_for_equal_or_slightly_changed_checks():
         ({"rooms_into_hallways": 1}, "rooms into hallways"),
         ({"hallway_components": 2}, "hallway parts rose from 1 to 2"),
         ({"unreachable_rooms": 3}, "unreachable rooms rose from 0 to 3"),
+        ({"rooms_left_out": 1}, "rooms walked but not drawn rose from 0 to 1"),
     ],
 )
 def test_worse_than_names_the_check_that_got_worse(changes, words):
@@ -339,3 +341,57 @@ def test_the_bundled_lab_fits_its_own_traces():
     assert checks.hallway_components >= 1
     assert all(isinstance(p, Problem) and p.message for p in checks.problems)
     assert checks.worse_than(checks) is None
+
+
+def test_a_room_the_plan_left_out_is_counted_and_framed_at_its_door(monkeypatch):
+    """The plan's builder records the walked rooms it could not place without overlap
+    (``rooms_left_out`` in the plan's extra, with why); the checks count those that are
+    still not drawn, and a room a person deleted is not one of them."""
+    import floored.adjust.plan as plan_module
+    from floored.pipeline import optimize
+    from floored.registry import Registry
+    from floored.structure.room_set import ArrangedRooms, RoomIssue
+
+    real = plan_module._arranged_rooms
+    gone: list[str] = []
+
+    def leaving_one_out(*args):  # noqa: ANN002, ANN202 - the builder's arrangement
+        arranged, moved = real(*args)
+        room = next(r for r in arranged.rooms if r.door is not None)
+        gone[:] = [room.id]
+        issue = RoomIssue(room.id, f"{room.id} would overlap its neighbour; left out")
+        rooms = [r for r in arranged.rooms if r.id != room.id]
+        return ArrangedRooms(rooms, [*arranged.issues, issue], arranged.shared_walls), moved
+
+    monkeypatch.setattr(plan_module, "_arranged_rooms", leaving_one_out)
+    doc = load_document(ROOT / "resources" / "lab.floored.json")
+    optimize(doc, Registry.discover())
+    (rid,) = gone
+    assert doc.map.extra["rooms_left_out"] == {rid: f"{rid} would overlap its neighbour; left out"}
+    checks = check_plan(doc, doc.map)
+    assert checks.rooms_left_out == 1
+    (problem,) = codes(checks, "room-left-out")
+    walk = next(t for t in doc.traces if t.kind == "room" and t.room == rid)
+    assert problem.objects == (rid, walk.door)
+    assert "left out" in problem.message
+    door = next(e for e in doc.map.landmarks if e.id == walk.door)
+    assert problem.geometry.contains(Point(door.x, door.y))
+    fewer = dataclasses.replace(checks, rooms_left_out=0)
+    assert "rooms walked but not drawn rose from 0 to 1" in checks.worse_than(fewer)
+    # A room deleted by hand is not left out; one drawn again no longer is.
+    plan = build_uncorrected_map(doc)
+    plan.rooms = [r for r in plan.rooms if r.id != rid]
+    assert check_plan(doc, plan).rooms_left_out == 0
+    doc.map.rooms.append(next(r for r in build_uncorrected_map(doc).rooms if r.id == rid))
+    assert check_plan(doc, doc.map).rooms_left_out == 0
+
+
+def test_rooms_left_out_count_against_room_proposals_only():
+    """Walls and corners are judged on the hallways (rooms drawn as walked follow their
+    doors into overlaps until the room proposals place them); a room proposal that
+    leaves a walked room out is worse."""
+    from floored.pipeline import _judged
+
+    before, after = base_checks(), base_checks(rooms_left_out=2)
+    assert _judged(after, before, rooms=False) is None
+    assert "rooms walked but not drawn rose from 0 to 2" in _judged(after, before, rooms=True)

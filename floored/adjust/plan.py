@@ -990,6 +990,8 @@ def build_plan(
     arranged = with_room_rows(arranged, constraints, sol.hallways, hall_area, doors)
     rooms = _rooms_onto_hallways(landmarks, arranged.rooms, hall_area)
     _doors_onto_rooms(landmarks, rooms, hall_area)
+    drawn = {r.id for r in rooms}
+    left_out = {i.room: i.message for i in arranged.issues if i.room not in drawn}
     plan = FloorMap(
         walls=walls,
         hallways=hallways,
@@ -999,6 +1001,7 @@ def build_plan(
         source="optimized" if constraints else "uncorrected",
         extra={
             "hallway_width": round(net.width, 3),
+            **({"rooms_left_out": left_out} if left_out else {}),
             "adjustment": {
                 "nodes": np.round(net.nodes, 4).tolist(),
                 "rotation": np.round(sol.rotation, 8).tolist(),

@@ -46,6 +46,7 @@ KIND_TITLES = {
     "room-in-hallway": "Rooms into hallways",
     "hallway-disconnected": "Hallway parts cut off",
     "room-unreachable": "Unreachable rooms",
+    "room-left-out": "Rooms walked, not drawn",
     "landmark-moved": "Landmarks far from their samples",
     "trace-uncovered": "Walks outside the hallways",
 }

@@ -103,3 +103,22 @@ def test_the_optimised_office_draws_the_jog(office) -> None:
     assert abs(u[0] * v[1] - u[1] * v[0]) < np.sin(np.radians(1.0))
     n = np.array([-u[1], u[0]])
     assert 0.6 <= abs(float((b0 - a0) @ n)) <= 2.4
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_a_jog_does_not_depend_on_the_axis_origin_or_direction(seed: int) -> None:
+    """Shifting the stations or the offsets, or walking the axis the other way, finds
+    the same jog (its station and step seen from the other end)."""
+    rng = np.random.default_rng(seed)
+    at, step = rng.uniform(20, 40), rng.choice([-1, 1]) * rng.uniform(0.8, 2.0)
+    walks = _walks(lambda st, k: np.where(st > at, step, 0.0), n_walks=3, seed=seed)
+    jog = find_jog(walks, 0.0, 60.0, P)
+    assert jog is not None
+    moved = find_jog([(st + 1000.0, off - 7.0) for st, off in walks], 1000.0, 1060.0, P)
+    assert moved is not None
+    assert moved.station - 1000.0 == pytest.approx(jog.station, abs=1e-6)
+    assert moved.step == pytest.approx(jog.step, abs=1e-6)
+    back = find_jog([(-st, off) for st, off in walks], -60.0, 0.0, P)
+    assert back is not None
+    assert abs(-back.station - jog.station) <= 1.0
+    assert back.step == pytest.approx(-jog.step, abs=0.1)
