@@ -122,3 +122,18 @@ def test_a_jog_does_not_depend_on_the_axis_origin_or_direction(seed: int) -> Non
     assert back is not None
     assert abs(-back.station - jog.station) <= 1.0
     assert back.step == pytest.approx(-jog.step, abs=0.1)
+
+
+def test_the_jog_is_found_however_the_office_is_written_down(office) -> None:
+    """Turned at a UTM easting and northing, or its walks written at every third step
+    or five times as often, the office still has its one jog."""
+    from floored.adjust.engine import network_of
+    from floored.io.native import parse_document
+    from floored.sim.rewrite import densified, thinned, turned
+
+    for raw in (
+        turned(office, 17.0, (500000.0, 5400000.0)),
+        thinned(office, 3),
+        densified(office, 5),
+    ):
+        assert len(network_of(parse_document(raw)).jogs) == 1
