@@ -602,10 +602,11 @@ def _walk_profiles(
 
 def _split_at(
     s: Segment, station: float, trace_xy: dict[int, np.ndarray], overlap: float
-) -> tuple[Segment, Segment]:
+) -> tuple[Segment, Segment] | None:
     """``s`` cut at ``station`` into the segment before it and the one after, each walk
     run cut where it passes; each side reaches ``overlap`` past the cut, as two
-    hallways at a jog overlap where people cross over."""
+    hallways at a jog overlap where people cross over. None when a side would have no
+    run of two points or more."""
     sides: tuple[list, list] = ([], [])
     for ti, i, j in s.runs:
         after = s.station(trace_xy[ti][i : j + 1]) >= station
@@ -616,6 +617,8 @@ def _split_at(
         sides[int(after[0])].append((ti, i, m))
         if j > m:
             sides[1 - int(after[0])].append((ti, m, j))
+    if not all(sides):
+        return None
     out = []
     for runs, reach in zip(sides, (station + overlap, station - overlap), strict=True):
         pts = np.vstack([trace_xy[ti][i : j + 1] for ti, i, j in runs])
@@ -646,7 +649,11 @@ def split_at_jogs(
         if jog is None:
             out.append(s)
             continue
-        a, b = _split_at(s, jog.station, trace_xy, jp.transition_m)
+        parts = _split_at(s, jog.station, trace_xy, jp.transition_m)
+        if parts is None:
+            out.append(s)
+            continue
+        a, b = parts
         for pair in jogs:  # a jog of ``s`` found before is now a jog of its nearer side
             for k in (0, 1):
                 if pair[k] is s:

@@ -137,3 +137,17 @@ def test_the_jog_is_found_however_the_office_is_written_down(office) -> None:
         densified(office, 5),
     ):
         assert len(network_of(parse_document(raw)).jogs) == 1
+
+
+def test_a_cut_with_no_walk_beyond_it_leaves_the_segment_whole() -> None:
+    from floored.adjust.network import Segment, _split_at
+
+    pts = np.column_stack([np.arange(0.0, 30.0, 0.7), np.zeros(43)])
+    seg = Segment.of(pts, [(0, 0, len(pts) - 1)], "S1")
+    assert _split_at(seg, seg.s1 + 5.0, {0: pts}, 1.5) is None
+    cut = float(seg.point(0.0)[0])
+    before, after = _split_at(seg, 0.0, {0: pts}, 1.5)
+    # Each side reaches 1.5 m past the cut: the two hallways overlap there.
+    assert before.ends()[:, 0].max() == pytest.approx(cut + 1.5)
+    assert after.ends()[:, 0].min() == pytest.approx(cut - 1.5)
+    assert before.ends()[:, 0].min() == pytest.approx(0.0)
