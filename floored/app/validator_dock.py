@@ -240,8 +240,8 @@ class ValidatorPanel(LeafSteps, QWidget):
         layout.addWidget(self.tree, 1)
         self.clean = QLabel(
             "No overlapping rooms, rooms into hallways, cut-off hallway parts, rooms "
-            "without a door or a way in, landmarks far from their samples, or walks "
-            "outside the hallways."
+            "without a door or a way in, walked rooms left out, landmarks far from "
+            "their samples, or walks outside the hallways."
         )
         self.clean.setObjectName("validator_clean")
         self.clean.setWordWrap(True)
