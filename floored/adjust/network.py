@@ -166,6 +166,8 @@ class HallwayNetwork:
     jogs: list[tuple[str, str]] = field(default_factory=list)
     """Pairs of segments that one hallway's walks step between (:mod:`.jogs`): two
     straight hallways side by side at a jog, their nodes there joined by an edge."""
+    jog_points: list[tuple[float, float]] = field(default_factory=list)
+    """Where each of ``jogs`` is (on the axis of the segment that was cut there)."""
 
     def segment(self, segment_id: str) -> Segment:
         """The segment with this id (KeyError when there is none)."""
@@ -821,4 +823,5 @@ def _with_nodes(
         loose,
         width,
         jogs=[(a.id, b.id) for a, b, _ in jogs],
+        jog_points=[(float(x[0]), float(x[1])) for _, _, x in jogs],
     )

@@ -544,6 +544,8 @@ def _corners(constraints: list[Constraint], sol: Solution) -> list[Corner]:
     for c in sorted((c for c in constraints if isinstance(c, Angle)), key=lambda c: c.key):
         if c.a not in sol.hallways or c.b not in sol.hallways:
             continue
+        if c.angle_deg % 180.0 == 0.0:  # two hallways held parallel (a jog) meet at none
+            continue
         ha, hb = sol.hallways[c.a], sol.hallways[c.b]
         m = np.column_stack([ha.direction(), -hb.direction()])
         try:

@@ -218,4 +218,5 @@ def corridor_network(net: HallwayNetwork, throughs: list[Through]) -> HallwayNet
         net.width,
         released=net.released + released,
         jogs=list(net.jogs),
+        jog_points=list(net.jog_points),
     )

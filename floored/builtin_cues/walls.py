@@ -4,8 +4,11 @@ The hallway network comes from the traces (:mod:`floored.adjust.network`); each 
 segment is proposed as a straight hallway, and the landmarks along it, assigned to its
 sides afterwards, as its walls, voted over all their particle samples
 (:mod:`floored.adjust.assign`). Landmarks that no hallway takes are clustered into free
-walls as the paper does (DBSCAN on orientation, then offset). Accepting a proposal adds
-its constraint to the global adjustment (:mod:`floored.adjust.solver`).
+walls as the paper does (DBSCAN on orientation, then offset). Two hallways that continue
+one another end to end are proposed as one corridor (:mod:`floored.adjust.through`), and
+two that the network cut apart at a jog (:mod:`floored.adjust.jogs`) as parallel (an
+angle of 0, their offset kept: no corner). Accepting a proposal adds its constraint to
+the global adjustment (:mod:`floored.adjust.solver`).
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ import numpy as np
 from floored.cues import Cue, CueOptions, Degrees, Feedback, Proposal, option
 from floored.cues.toolkit import (
     PENDING,
+    Angle,
     HallwayEvidence,
     HallwayStraight,
     NetworkParams,
@@ -34,6 +38,11 @@ from floored.cues.toolkit import (
 )
 from floored.model import Document
 
+JOG_CONFIDENCE = 0.75
+"""How sure two hallways the network cut apart at a jog are parallel: as sure as a
+hallway with a wall of landmarks on one side. Every walk that passes steps across by the
+same amount there (:mod:`floored.adjust.jogs`); the building's walls on either side run
+on, offset, not turned (two hallways meeting at an angle meet at a junction)."""
 HALLWAY_CONFIDENCE = {"walls": 0.9, "wall+traces": 0.75, "traces": 0.6}
 """How sure a straight hallway is, by its evidence: walls of landmarks on both sides,
 on one side, or traces alone."""
@@ -119,6 +128,9 @@ class CollinearWalls(Cue):
         for pair in through_pairs(net):
             if pair.a in by_id and pair.b in by_id:
                 proposals.append(self._through(pair, by_id[pair.a], by_id[pair.b]))
+        for (a, b), at in zip(net.jogs, net.jog_points, strict=True):
+            if a in by_id and b in by_id:
+                proposals.append(self._jog(by_id[a].segment, by_id[b].segment, at))
         eps = (options.orientation_eps_deg, options.offset_eps_m)
         for w in free_walls(doc, assigned, *eps):
             proposals.append(self._wall(doc, w, None))
@@ -173,6 +185,24 @@ class CollinearWalls(Cue):
                 "offset_m": p.offset_m,
                 "closest_m": p.closest_m,
             },
+        )
+
+    def _jog(self, a: Strip, b: Strip, at: tuple[float, float]) -> Proposal:
+        x = np.asarray(at, dtype=float)[None]
+        step = abs(float(a.offset(x)[0] - b.offset(x)[0]))
+        turn = float(np.degrees(a.angle_to(b)))
+        return self.propose(
+            "jog",
+            (a.id, b.id),
+            (
+                f"Hallways {a.id} and {b.id} are parallel, side by side at a jog: every walk "
+                f"steps {step:.1f} m across there; walked {turn:.1f} deg apart"
+            ),
+            JOG_CONFIDENCE,
+            Angle(PENDING, a.id, b.id, 180.0, 0.0, (float(at[0]), float(at[1]))),
+            label=f"hallways {a.id}, {b.id} parallel at a jog",
+            geometry=a.centreline().union(b.centreline()),
+            evidence={"step_m": step, "angle_deg": turn},
         )
 
     def _wall(self, doc: Document, w: SideWall, e: HallwayEvidence | None) -> Proposal:

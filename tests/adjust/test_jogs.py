@@ -151,3 +151,54 @@ def test_a_cut_with_no_walk_beyond_it_leaves_the_segment_whole() -> None:
     assert before.ends()[:, 0].max() == pytest.approx(cut + 1.5)
     assert after.ends()[:, 0].min() == pytest.approx(cut - 1.5)
     assert before.ends()[:, 0].min() == pytest.approx(0.0)
+
+
+def _jogged_corridor(turn_deg: float, seed: int = 0) -> dict:
+    """Three walks down an 80 m corridor that steps 1.5 m north at x = 40 m, with no
+    hallway crossing it; the input turned the east half ``turn_deg`` about the jog (a
+    heading error there), so the two halves were walked that far apart."""
+    rng = np.random.default_rng(seed)
+    a = np.radians(turn_deg)
+    r = np.array([[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]])
+    traces = []
+    for k in range(3):
+        x = np.arange(0.0, 80.0, 0.7) + rng.uniform(0, 0.7)
+        y = np.where(x > 40.0, 1.5, 0.0) + 0.3 * (k - 1) + rng.normal(0, 0.1, len(x))
+        pts = np.column_stack([x, y])
+        east = pts[:, 0] > 40.0
+        pts[east] = (pts[east] - [40.0, 1.5]) @ r.T + [40.0, 1.5]
+        traces.append({"id": f"T{k}", "kind": "hallway", "points": pts.tolist()})
+    return {"format": "floored", "version": 1, "units": "m", "landmarks": [], "traces": traces}
+
+
+def test_the_walls_cue_holds_the_two_hallways_of_a_jog_parallel() -> None:
+    """With no crossing hallway to square them, only the jog's proposal ties the two
+    halves: accepted, they are parallel (they were walked 2 degrees apart), and the plan
+    draws no corner there."""
+    from floored.adjust.constraints import Angle
+    from floored.adjust.engine import accepted_constraints, solve_document
+    from floored.io.native import parse_document
+    from floored.pipeline import optimize
+    from floored.registry import Registry
+
+    doc = parse_document(_jogged_corridor(2.0))
+    report = optimize(doc, Registry.discover())
+    walls = next(r for r in report.runs if r.cue_id == "walls")
+    (jog,) = [p for p in walls.proposals if p.code == "jog"]
+    assert "1.5 m across" in jog.message
+
+    def turn_between(plan) -> float:  # noqa: ANN001 - a FloorMap
+        axes = [np.asarray(h.axis) for h in plan.hallways if h.straight]
+        assert len(axes) == 2
+        (a0, a1), (b0, b1) = axes
+        turn = np.degrees(np.arctan2(*(a1 - a0)[::-1]) - np.arctan2(*(b1 - b0)[::-1])) % 180
+        return min(turn, 180.0 - turn)
+
+    assert turn_between(doc.map) < 1e-6
+    assert doc.map.corners == []
+    held = accepted_constraints(doc)
+    parallel = [c for c in held if isinstance(c, Angle) and c.angle_deg == 180.0]
+    assert len(parallel) == 1
+    # Taken back, each half follows its own walks again.
+    without = solve_document(doc, [c for c in held if c not in parallel]).plan
+    assert turn_between(without) > 1.0
