@@ -24,12 +24,13 @@ written beside the constants of :class:`NetworkParams` and :data:`NEAR_NODE`.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 
 import numpy as np
 import shapely
 
-from floored.adjust.jogs import JogParams, find_jog
+from floored.adjust.jogs import Jog, JogParams, find_jog
 from floored.model import Document
 from floored.structure.lines import angle_diff_pi, direction, normal
 from floored.structure.strip import Strip
@@ -146,6 +147,22 @@ class Junction:
     """The angle between the two segments' input directions, in (0, 90]."""
 
 
+@dataclass(frozen=True)
+class JogLink:
+    """Two segments side by side at a jog: where it is (on the axis of the segment cut
+    there), how far its walks step across, and how many walks pass it. Iterates over
+    the two segment ids, as a pair."""
+
+    a: str
+    b: str
+    point: tuple[float, float]
+    step_m: float
+    walks: int
+
+    def __iter__(self) -> Iterator[str]:
+        return iter((self.a, self.b))
+
+
 @dataclass
 class HallwayNetwork:
     """Segments, junctions and the deformation graph's nodes and edges."""
@@ -163,11 +180,9 @@ class HallwayNetwork:
     """(segment, node) pairs of nodes taken off a segment's chain that its walks still
     lie near (a corridor's false junction, :mod:`floored.adjust.through`): those walks
     are warped along their segment, not with the node."""
-    jogs: list[tuple[str, str]] = field(default_factory=list)
+    jogs: list[JogLink] = field(default_factory=list)
     """Pairs of segments that one hallway's walks step between (:mod:`.jogs`): two
     straight hallways side by side at a jog, their nodes there joined by an edge."""
-    jog_points: list[tuple[float, float]] = field(default_factory=list)
-    """Where each of ``jogs`` is (on the axis of the segment that was cut there)."""
 
     def segment(self, segment_id: str) -> Segment:
         """The segment with this id (KeyError when there is none)."""
@@ -586,7 +601,7 @@ def build_network(doc: Document, params: NetworkParams | None = None) -> Hallway
     for k, s in enumerate(raw, start=1):
         s.id = f"S{k}"
     kept = {id(s) for s in raw}  # a jog's side may have become a bundle or too short
-    jogs = [(a, b, x) for a, b, x in jogs if id(a) in kept and id(b) in kept]
+    jogs = [j for j in jogs if id(j[0]) in kept and id(j[1]) in kept]
     return _with_nodes(raw, find_junctions(raw, params), loose, width, params, jogs)
 
 
@@ -632,10 +647,10 @@ def _split_at(
 
 def split_at_jogs(
     doc: Document, segments: list[Segment], params: NetworkParams
-) -> tuple[list[Segment], list[tuple[Segment, Segment, np.ndarray]]]:
+) -> tuple[list[Segment], list[tuple[Segment, Segment, np.ndarray, Jog]]]:
     """Segments whose walks step across at a jog (:func:`.jogs.find_jog`) cut there into
     two, again until none has one; returns the segments and each jog's (segment before,
-    segment after, point on the cut segment's axis)."""
+    segment after, point on the cut segment's axis, the jog found)."""
     trace_xy: dict[int, np.ndarray] = {}
     for s in segments:
         for ti, _, _ in s.runs:
@@ -664,9 +679,9 @@ def split_at_jogs(
                         for p in (a, b)
                     ]
                     pair[k] = a if gap[0] <= gap[1] else b
-        jogs.append([a, b, s.point(jog.station)])
+        jogs.append([a, b, s.point(jog.station), jog])
         todo += [b, a]
-    return out, [(a, b, x) for a, b, x in jogs]
+    return out, [(a, b, x, jog) for a, b, x, jog in jogs]
 
 
 def _chain(s: Segment, pts: np.ndarray, spacing: float, nodes: list[np.ndarray]) -> list[int]:
@@ -753,7 +768,7 @@ def _with_nodes(
     loose: np.ndarray,
     width: float,
     params: NetworkParams,
-    jogs: list[tuple[Segment, Segment, np.ndarray]] = (),
+    jogs: list[tuple[Segment, Segment, np.ndarray, Jog]] = (),
 ) -> HallwayNetwork:
     """Place the deformation nodes: shared ones at junctions, regular ones between, and
     an edge across each jog between its two segments' nodes nearest to it."""
@@ -811,7 +826,7 @@ def _with_nodes(
             s.chains.append(chain)
             edges += list(zip(chain[:-1], chain[1:], strict=True))
     node_array = np.array(nodes, dtype=np.float64).reshape(-1, 2)
-    for a, b, x in jogs:
+    for a, b, x, _ in jogs:
         ends = [s.nodes[int(np.argmin(np.hypot(*(node_array[s.nodes] - x).T)))] for s in (a, b)]
         edges.append((ends[0], ends[1]))
     edge_array = np.array(sorted({(min(a, b), max(a, b)) for a, b in edges if a != b}), dtype=int)
@@ -822,6 +837,8 @@ def _with_nodes(
         edge_array.reshape(-1, 2),
         loose,
         width,
-        jogs=[(a.id, b.id) for a, b, _ in jogs],
-        jog_points=[(float(x[0]), float(x[1])) for _, _, x in jogs],
+        jogs=[
+            JogLink(a.id, b.id, (float(x[0]), float(x[1])), float(jog.step), int(jog.walks))
+            for a, b, x, jog in jogs
+        ],
     )

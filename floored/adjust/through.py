@@ -218,5 +218,4 @@ def corridor_network(net: HallwayNetwork, throughs: list[Through]) -> HallwayNet
         net.width,
         released=net.released + released,
         jogs=list(net.jogs),
-        jog_points=list(net.jog_points),
     )

@@ -23,6 +23,7 @@ from floored.cues.toolkit import (
     Angle,
     HallwayEvidence,
     HallwayStraight,
+    JogLink,
     NetworkParams,
     SideWall,
     Strip,
@@ -128,9 +129,9 @@ class CollinearWalls(Cue):
         for pair in through_pairs(net):
             if pair.a in by_id and pair.b in by_id:
                 proposals.append(self._through(pair, by_id[pair.a], by_id[pair.b]))
-        for (a, b), at in zip(net.jogs, net.jog_points, strict=True):
-            if a in by_id and b in by_id:
-                proposals.append(self._jog(by_id[a].segment, by_id[b].segment, at))
+        for jog in net.jogs:
+            if jog.a in by_id and jog.b in by_id:
+                proposals.append(self._jog(jog, by_id[jog.a].segment, by_id[jog.b].segment))
         eps = (options.orientation_eps_deg, options.offset_eps_m)
         for w in free_walls(doc, assigned, *eps):
             proposals.append(self._wall(doc, w, None))
@@ -187,22 +188,21 @@ class CollinearWalls(Cue):
             },
         )
 
-    def _jog(self, a: Strip, b: Strip, at: tuple[float, float]) -> Proposal:
-        x = np.asarray(at, dtype=float)[None]
-        step = abs(float(a.offset(x)[0] - b.offset(x)[0]))
+    def _jog(self, jog: JogLink, a: Strip, b: Strip) -> Proposal:
         turn = float(np.degrees(a.angle_to(b)))
         return self.propose(
             "jog",
-            (a.id, b.id),
+            (jog.a, jog.b),
             (
-                f"Hallways {a.id} and {b.id} are parallel, side by side at a jog: every walk "
-                f"steps {step:.1f} m across there; walked {turn:.1f} deg apart"
+                f"Hallways {jog.a} and {jog.b} are parallel, side by side at a jog: the "
+                f"{jog.walks} walks that pass it step {abs(jog.step_m):.1f} m across there; "
+                f"walked {turn:.1f} deg apart"
             ),
             JOG_CONFIDENCE,
-            Angle(PENDING, a.id, b.id, 180.0, 0.0, (float(at[0]), float(at[1]))),
-            label=f"hallways {a.id}, {b.id} parallel at a jog",
+            Angle(PENDING, jog.a, jog.b, 180.0, 0.0, jog.point),
+            label=f"hallways {jog.a}, {jog.b} parallel at a jog",
             geometry=a.centreline().union(b.centreline()),
-            evidence={"step_m": step, "angle_deg": turn},
+            evidence={"step_m": abs(jog.step_m), "walks": jog.walks, "angle_deg": turn},
         )
 
     def _wall(self, doc: Document, w: SideWall, e: HallwayEvidence | None) -> Proposal:

@@ -64,6 +64,7 @@ if TYPE_CHECKING:  # the lazy names below, for type checkers and editors
     from floored.adjust.engine import ConstraintCommand, accepted_keys_of, network_of  # noqa: F401
     from floored.adjust.network import (
         HallwayNetwork,
+        JogLink,  # noqa: F401
         Junction,
         NetworkParams,  # noqa: F401
         Segment,
@@ -95,6 +96,7 @@ _LAZY = {
     "network_of": "floored.adjust.engine",
     "HallwayNetwork": "floored.adjust.network",
     "Junction": "floored.adjust.network",
+    "JogLink": "floored.adjust.network",
     "NetworkParams": "floored.adjust.network",
     "Segment": "floored.adjust.network",
     "ThroughPair": "floored.adjust.through",
