@@ -200,6 +200,7 @@ class CollinearWalls(Cue):
             ),
             JOG_CONFIDENCE,
             Angle(PENDING, jog.a, jog.b, 180.0, 0.0, jog.point),
+            kind="hallway",  # about two hallways, as a corridor is: not a corner
             label=f"hallways {jog.a}, {jog.b} parallel at a jog",
             geometry=a.centreline().union(b.centreline()),
             evidence={"step_m": abs(jog.step_m), "walks": jog.walks, "angle_deg": turn},

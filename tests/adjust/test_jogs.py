@@ -187,6 +187,7 @@ def test_the_walls_cue_holds_the_two_hallways_of_a_jog_parallel() -> None:
     report = optimize(doc, Registry.discover())
     walls = next(r for r in report.runs if r.cue_id == "walls")
     (jog,) = [p for p in walls.proposals if p.code == "jog"]
+    assert jog.kind == "hallway"  # reviewed with the hallways, judged on them
     assert "the 3 walks that pass it step 1.7 m across there" in jog.message  # truth 1.5
 
     def turn_between(plan) -> float:  # noqa: ANN001 - a FloorMap
