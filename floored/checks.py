@@ -72,9 +72,9 @@ class Problem:
     """One thing wrong with a plan, for a person to look at.
 
     ``code`` is one of ``room-overlap``, ``room-in-hallway``, ``hallway-disconnected``,
-    ``room-unreachable``, ``room-left-out``, ``landmark-moved``, ``trace-uncovered``; ``objects`` are the
-    ids of the plan objects involved; ``geometry`` is where it is, so an editor can
-    frame it.
+    ``room-unreachable``, ``room-left-out``, ``landmark-moved``, ``trace-uncovered``;
+    ``objects`` are the ids of the plan objects involved; ``geometry`` is where it is,
+    so an editor can frame it.
     """
 
     code: str
