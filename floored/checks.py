@@ -503,6 +503,7 @@ def _rooms_left_out(doc: Document, plan: FloorMap, problems: list[Problem]) -> i
         return 0
     drawn = {r.id for r in plan.rooms}
     left = sorted(rid for rid in recorded if rid not in drawn)
+    # Each room's first walk (reversed, so that the first one written last wins).
     walks = {t.room: t for t in reversed(doc.traces) if t.kind == "room" and t.room}
     est = {e.id: e for e in plan.landmarks}
     for rid in left:

@@ -24,7 +24,6 @@ written beside the constants of :class:`NetworkParams` and :data:`NEAR_NODE`.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -150,17 +149,13 @@ class Junction:
 @dataclass(frozen=True)
 class JogLink:
     """Two segments side by side at a jog: where it is (on the axis of the segment cut
-    there), how far its walks step across, and how many walks pass it. Iterates over
-    the two segment ids, as a pair."""
+    there), how far its walks step across, and how many walks pass it."""
 
     a: str
     b: str
     point: tuple[float, float]
     step_m: float
     walks: int
-
-    def __iter__(self) -> Iterator[str]:
-        return iter((self.a, self.b))
 
 
 @dataclass

@@ -108,7 +108,7 @@ def through_pairs(net: HallwayNetwork, params: NetworkParams | None = None) -> l
         lines, predicate="dwithin", distance=params.merge_gap_m + params.reach_m
     )
     out = []
-    jogs = {frozenset(pair) for pair in net.jogs}  # walked across: side by side, not one
+    jogs = {frozenset((j.a, j.b)) for j in net.jogs}  # walked across: side by side, not one
     for i, j in zip(left.tolist(), right.tolist(), strict=True):
         if i < j and frozenset((segs[i].id, segs[j].id)) not in jogs:
             pair = through_pair(segs[i], segs[j], params)

@@ -76,13 +76,13 @@ def test_the_office_south_hallway_is_two_hallways_joined_at_its_jog(office) -> N
     assert len(net.jogs) == 1
     assert 0.6 <= abs(net.jogs[0].step_m) <= 2.4 and net.jogs[0].walks >= 2
     assert 55 < net.jogs[0].point[0] < 68
-    a, b = (net.segment(s) for s in net.jogs[0])
+    a, b = net.segment(net.jogs[0].a), net.segment(net.jogs[0].b)
     xs = sorted([a.ends()[:, 0], b.ends()[:, 0]], key=lambda e: e.min())
     assert xs[0].min() < 5 and 58 < xs[0].max() < 66  # the west hallway, to the jog
     assert 56 < xs[1].min() < 64 and xs[1].max() > 85  # the east one, from it
     edges = {tuple(e) for e in net.edges.tolist()}
     assert any((min(i, j), max(i, j)) in edges for i in a.nodes for j in b.nodes)
-    assert not any({p.a, p.b} == set(net.jogs[0]) for p in through_pairs(net))
+    assert not any({p.a, p.b} == {a.id, b.id} for p in through_pairs(net))
 
 
 def test_the_optimised_office_draws_the_jog(office) -> None:
@@ -97,8 +97,8 @@ def test_the_optimised_office_draws_the_jog(office) -> None:
     doc = parse_document(office)
     optimize(doc, Registry.discover())
     pair = network_of(doc).jogs[0]
-    axes = {h.id: np.asarray(h.axis) for h in doc.map.hallways if h.id in pair}
-    assert set(axes) == set(pair)
+    axes = {h.id: np.asarray(h.axis) for h in doc.map.hallways if h.id in (pair.a, pair.b)}
+    assert set(axes) == {pair.a, pair.b}
     (a0, a1), (b0, b1) = axes[pair.a], axes[pair.b]
     u = (a1 - a0) / np.hypot(*(a1 - a0))
     v = (b1 - b0) / np.hypot(*(b1 - b0))
